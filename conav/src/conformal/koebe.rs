@@ -1,0 +1,505 @@
+//! The Koebe-type iteration (paper Section V.B): a bounded domain with M holes onto the unit
+//! disk minus M disks, by composing simply connected maps.
+//!
+//! One sweep maps, for k = 1..M, the exterior of the current image of obstacle k onto |w| > 1
+//! (its interior point goes to the centre and is reset to 0), carrying every other boundary, its
+//! derivative (chain rule) and every marked point through that map; then it maps the interior
+//! of the current outer boundary onto the unit disk with the image of z_c going to 0. The
+//! driver repeats sweeps until the change ‖T̄_n − T̄_{n−1}‖ on the boundary nodes is below the
+//! tolerance, stops early on stagnation or growth, rotates once so that T′(z_c) > 0 (only then
+//! is the map the unique one), fits the sphere-world circles and measures how circular the
+//! boundary images are. References: Wegmann (2005); Nasser, "Fast computation of conformal
+//! maps onto circular domains"; MATH-NOTES.md (pitfalls).
+
+use std::time::Instant;
+
+use super::nodes::{self, MAX_NODES, NodeCount};
+use super::simply::SimpleMap;
+use super::spectral::Spectral;
+use crate::C64;
+use crate::geometry::Curve;
+use crate::transform::{BoundaryRole, Disk};
+
+/// Default stopping tolerance on the change per sweep (the paper's criterion).
+pub const DEFAULT_TOLERANCE: f64 = 1e-13;
+/// Default cap on the number of sweeps.
+pub const DEFAULT_MAX_SWEEPS: usize = 60;
+
+/// The domain to map: a counter-clockwise outer curve and clockwise obstacle curves (the
+/// domain on the left of every boundary), a point inside each obstacle and the point z_c.
+pub struct Domain<'a> {
+    pub outer: &'a dyn Curve,
+    pub obstacles: Vec<&'a dyn Curve>,
+    pub obstacle_points: Vec<C64>,
+    pub center: C64,
+}
+
+/// Parameters of the iteration.
+#[derive(Clone, Debug)]
+pub struct KoebeParams {
+    /// Stop when the change per sweep is below this.
+    pub tolerance: f64,
+    /// Give up after this many sweeps.
+    pub max_sweeps: usize,
+    /// Nodes per boundary.
+    pub nodes: NodeCount,
+    /// Stop as stagnated when this many sweeps in a row do not halve the best change.
+    pub stagnation_sweeps: usize,
+    /// With `NodeCount::Auto`: how many times the node counts may be doubled after an
+    /// a-posteriori resolution check fails.
+    pub max_refinements: usize,
+}
+
+impl Default for KoebeParams {
+    fn default() -> Self {
+        KoebeParams {
+            tolerance: DEFAULT_TOLERANCE,
+            max_sweeps: DEFAULT_MAX_SWEEPS,
+            nodes: NodeCount::Auto,
+            stagnation_sweeps: 3,
+            max_refinements: 3,
+        }
+    }
+}
+
+/// Why the iteration stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Termination {
+    /// The change fell below the tolerance.
+    Converged,
+    /// The change stopped decreasing above the tolerance.
+    Stagnated,
+    /// The change grew (or became non-finite).
+    Diverged,
+    /// The sweep cap was reached.
+    MaxSweeps,
+}
+
+/// Diagnostics of one build.
+#[derive(Clone, Debug)]
+pub struct KoebeReport {
+    pub termination: Termination,
+    /// Sweeps done in the final build.
+    pub sweeps: usize,
+    /// The change after each sweep.
+    pub history: Vec<f64>,
+    /// Nodes per boundary, outer first.
+    pub nodes: Vec<usize>,
+    /// The point z_c with T(z_c) = 0.
+    pub center: C64,
+    /// Sphere-world circles in obstacle order.
+    pub circles: Vec<Disk>,
+    /// Max distance of a boundary-node image from its fitted circle, per boundary (outer first).
+    pub circularity: Vec<f64>,
+    /// Largest spread of the Riemann–Hilbert constant over all solves (accuracy indicator).
+    pub c_spread: f64,
+    /// Relative spectral tail of the final boundary correspondence, per boundary.
+    pub resolution: Vec<f64>,
+    /// Builds with doubled node counts after a failed resolution check.
+    pub refinements: usize,
+    /// Wall time of the whole build, all refinements included.
+    pub build_seconds: f64,
+}
+
+impl KoebeReport {
+    /// The final change.
+    pub fn change(&self) -> f64 {
+        self.history.last().copied().unwrap_or(f64::NAN)
+    }
+    /// The smallest change reached.
+    pub fn best_change(&self) -> f64 {
+        self.history.iter().copied().fold(f64::INFINITY, f64::min)
+    }
+    /// Largest circularity defect over all boundaries.
+    pub fn max_circularity(&self) -> f64 {
+        self.circularity.iter().copied().fold(0.0, f64::max)
+    }
+    pub fn converged(&self) -> bool {
+        self.termination == Termination::Converged
+    }
+}
+
+/// Failure of the iteration.
+#[derive(Debug, thiserror::Error)]
+pub enum KoebeError {
+    #[error(
+        "the conformal map did not converge: {termination:?} after {sweeps} sweeps, best change {best:.3e} (tolerance {tolerance:.1e}); nodes per boundary {nodes:?}. Try more nodes, or check for boundaries very close to each other",
+        termination = .report.termination, sweeps = .report.sweeps, best = .report.best_change(), nodes = .report.nodes
+    )]
+    NoConvergence {
+        report: Box<KoebeReport>,
+        tolerance: f64,
+    },
+    #[error(
+        "the integral equation for {boundary} could not be solved in sweep {sweep} (non-finite solution)"
+    )]
+    SolveFailed {
+        boundary: BoundaryRole,
+        sweep: usize,
+    },
+    #[error("invalid node count {nodes} for {boundary}: need an even number from 8 to {MAX_NODES}")]
+    BadNodeCount {
+        boundary: BoundaryRole,
+        nodes: usize,
+    },
+    #[error("the domain has {obstacles} obstacles but {points} interior points")]
+    PointCount { obstacles: usize, points: usize },
+}
+
+/// What the iteration tells an observer.
+#[derive(Debug)]
+pub enum Progress<'a> {
+    /// After one step of a sweep: the boundary just mapped to a circle and all current images
+    /// (outer first).
+    Step {
+        sweep: usize,
+        mapped: BoundaryRole,
+        boundaries: &'a [Vec<C64>],
+    },
+    /// After a whole sweep.
+    Sweep { sweep: usize, change: f64 },
+}
+
+/// The composition T = R ∘ T̂_n ∘ … ∘ T̂_1 of all simply connected maps of the iteration,
+/// followed by the final rotation R. Evaluation does not check where the point is.
+#[derive(Clone, Debug)]
+pub struct ComposedMap {
+    maps: Vec<SimpleMap>,
+    rotation: C64,
+    /// Original boundary nodes and their final images, per boundary (outer first).
+    boundary_nodes: Vec<Vec<C64>>,
+    boundary_images: Vec<Vec<C64>>,
+    report: KoebeReport,
+}
+
+impl ComposedMap {
+    /// Runs the iteration on `domain`.
+    pub fn compute(
+        domain: &Domain<'_>,
+        params: &KoebeParams,
+        observer: &mut dyn FnMut(Progress<'_>),
+    ) -> Result<ComposedMap, KoebeError> {
+        let start = Instant::now();
+        let m = domain.obstacles.len();
+        if domain.obstacle_points.len() != m {
+            return Err(KoebeError::PointCount {
+                obstacles: m,
+                points: domain.obstacle_points.len(),
+            });
+        }
+        let curves: Vec<&dyn Curve> = std::iter::once(domain.outer)
+            .chain(domain.obstacles.iter().copied())
+            .collect();
+        let (mut counts, adaptive) = match &params.nodes {
+            NodeCount::Auto => (nodes::auto_nodes(&curves), true),
+            NodeCount::Fixed(n) => (vec![*n; m + 1], false),
+            NodeCount::PerBoundary(v) => {
+                assert_eq!(
+                    v.len(),
+                    m + 1,
+                    "need one node count per boundary, outer first"
+                );
+                (v.clone(), false)
+            }
+        };
+        for (b, &n) in counts.iter().enumerate() {
+            if n < 8 || n % 2 != 0 || n > MAX_NODES {
+                return Err(KoebeError::BadNodeCount {
+                    boundary: role(b),
+                    nodes: n,
+                });
+            }
+        }
+        let mut refinements = 0;
+        loop {
+            let mut map = iterate(domain, &curves, &counts, params, observer)?;
+            let unresolved: Vec<usize> = (0..=m)
+                .filter(|&b| map.report.resolution[b] > params.tolerance && counts[b] < MAX_NODES)
+                .collect();
+            let converged = map.report.converged();
+            if adaptive
+                && refinements < params.max_refinements
+                && (!unresolved.is_empty() || !converged)
+            {
+                // Refine the unresolved boundaries, or all of them if the iteration failed
+                // while every correspondence looked resolved.
+                let targets: Vec<usize> = if unresolved.is_empty() {
+                    (0..=m).filter(|&b| counts[b] < MAX_NODES).collect()
+                } else {
+                    unresolved
+                };
+                if !targets.is_empty() {
+                    for b in targets {
+                        counts[b] = (2 * counts[b]).min(MAX_NODES);
+                    }
+                    refinements += 1;
+                    continue;
+                }
+            }
+            map.report.refinements = refinements;
+            map.report.build_seconds = start.elapsed().as_secs_f64();
+            if !converged {
+                return Err(KoebeError::NoConvergence {
+                    report: Box::new(map.report),
+                    tolerance: params.tolerance,
+                });
+            }
+            return Ok(map);
+        }
+    }
+
+    /// (T(z), T′(z)) by composing every map of the iteration; z must lie in the closed domain.
+    pub fn eval(&self, z: C64) -> (C64, C64) {
+        let mut w = z;
+        let mut dw = C64::new(1.0, 0.0);
+        for map in &self.maps {
+            let (v, d) = map.eval(w);
+            w = v;
+            dw *= d;
+        }
+        (self.rotation * w, self.rotation * dw)
+    }
+
+    pub fn report(&self) -> &KoebeReport {
+        &self.report
+    }
+
+    /// The simply connected maps in the order they are applied.
+    pub fn maps(&self) -> &[SimpleMap] {
+        &self.maps
+    }
+
+    /// Original boundary nodes, per boundary (outer first).
+    pub fn boundary_nodes(&self) -> &[Vec<C64>] {
+        &self.boundary_nodes
+    }
+
+    /// T at the boundary nodes, per boundary (outer first).
+    pub fn boundary_images(&self) -> &[Vec<C64>] {
+        &self.boundary_images
+    }
+}
+
+fn role(b: usize) -> BoundaryRole {
+    if b == 0 {
+        BoundaryRole::Outer
+    } else {
+        BoundaryRole::Obstacle(b - 1)
+    }
+}
+
+/// The carried state: current images of every boundary's nodes and their s-derivatives,
+/// of each obstacle's interior point, and of z_c with the derivative of the composition there.
+struct State {
+    z: Vec<Vec<C64>>,
+    dz: Vec<Vec<C64>>,
+    points: Vec<C64>,
+    center: C64,
+    center_deriv: C64,
+}
+
+impl State {
+    /// Applies `map` (which took boundary `mapped` onto the unit circle) to everything.
+    fn apply(&mut self, map: &SimpleMap, mapped: usize) {
+        for b in 0..self.z.len() {
+            if b == mapped {
+                self.z[b].copy_from_slice(map.boundary_values());
+                self.dz[b].copy_from_slice(map.boundary_ds());
+                continue;
+            }
+            for (z, dz) in self.z[b].iter_mut().zip(self.dz[b].iter_mut()) {
+                let (w, d) = map.eval(*z);
+                *z = w;
+                *dz *= d;
+            }
+        }
+        for (i, p) in self.points.iter_mut().enumerate() {
+            // The mapped obstacle's point goes to the centre of its new unit circle; keeping the
+            // old point would leave it outside the curve (MATH-NOTES pitfall).
+            *p = if i + 1 == mapped {
+                C64::new(0.0, 0.0)
+            } else {
+                map.eval(*p).0
+            };
+        }
+        let (w, d) = map.eval(self.center);
+        self.center = if mapped == 0 { C64::new(0.0, 0.0) } else { w };
+        self.center_deriv *= d;
+    }
+}
+
+/// One build at fixed node counts.
+fn iterate(
+    domain: &Domain<'_>,
+    curves: &[&dyn Curve],
+    counts: &[usize],
+    params: &KoebeParams,
+    observer: &mut dyn FnMut(Progress<'_>),
+) -> Result<ComposedMap, KoebeError> {
+    let m = domain.obstacles.len();
+    let (z0, dz0): (Vec<Vec<C64>>, Vec<Vec<C64>>) = curves
+        .iter()
+        .zip(counts)
+        .map(|(c, &n)| nodes::sample(*c, n))
+        .unzip();
+    let plans: Vec<Spectral> = counts.iter().map(|&n| Spectral::new(n)).collect();
+    let mut state = State {
+        z: z0.clone(),
+        dz: dz0,
+        points: domain.obstacle_points.clone(),
+        center: domain.center,
+        center_deriv: C64::new(1.0, 0.0),
+    };
+    let mut maps = Vec::new();
+    let mut history = Vec::new();
+    let mut c_spread: f64 = 0.0;
+    let mut best = f64::INFINITY;
+    let mut since_best = 0;
+    let mut termination = Termination::MaxSweeps;
+    for sweep in 1..=params.max_sweeps {
+        let previous = state.z.clone();
+        for step in (1..=m).chain(std::iter::once(0)) {
+            let map = if step == 0 {
+                SimpleMap::interior(&state.z[0], &state.dz[0], state.center, &plans[0])
+            } else {
+                SimpleMap::exterior(
+                    &state.z[step],
+                    &state.dz[step],
+                    state.points[step - 1],
+                    &plans[step],
+                )
+            }
+            .ok_or(KoebeError::SolveFailed {
+                boundary: role(step),
+                sweep,
+            })?;
+            c_spread = c_spread.max(map.c_spread());
+            state.apply(&map, step);
+            maps.push(map);
+            observer(Progress::Step {
+                sweep,
+                mapped: role(step),
+                boundaries: &state.z,
+            });
+        }
+        let change = state
+            .z
+            .iter()
+            .zip(&previous)
+            .flat_map(|(a, b)| a.iter().zip(b).map(|(p, q)| (p - q).norm()))
+            .fold(0.0, f64::max);
+        let change = if change.is_finite() { change } else { f64::NAN };
+        history.push(change);
+        observer(Progress::Sweep { sweep, change });
+        if change.is_nan() || change > 1e3 * best.max(params.tolerance) {
+            termination = Termination::Diverged;
+            break;
+        }
+        if change < params.tolerance {
+            termination = Termination::Converged;
+            break;
+        }
+        if change < 0.5 * best {
+            best = change;
+            since_best = 0;
+        } else {
+            best = best.min(change);
+            since_best += 1;
+            if since_best >= params.stagnation_sweeps {
+                termination = Termination::Stagnated;
+                break;
+            }
+        }
+    }
+
+    // Final rotation so that T′(z_c) is real and positive.
+    let rotation = if state.center_deriv.norm() > 0.0 {
+        state.center_deriv.conj() / state.center_deriv.norm()
+    } else {
+        C64::new(1.0, 0.0)
+    };
+    let images: Vec<Vec<C64>> = state
+        .z
+        .iter()
+        .map(|z| z.iter().map(|w| rotation * w).collect())
+        .collect();
+    let fits: Vec<(Disk, f64)> = images.iter().map(|z| fit_circle(z)).collect();
+    let resolution: Vec<f64> = images
+        .iter()
+        .zip(&fits)
+        .map(|(z, (disk, _))| {
+            let u: Vec<C64> = z.iter().map(|w| (w - disk.center) / disk.radius).collect();
+            nodes::spectral_tail(&u)
+        })
+        .collect();
+    let report = KoebeReport {
+        termination,
+        sweeps: history.len(),
+        history,
+        nodes: counts.to_vec(),
+        center: domain.center,
+        circles: fits[1..].iter().map(|(d, _)| *d).collect(),
+        circularity: fits.iter().map(|(_, e)| *e).collect(),
+        c_spread,
+        resolution,
+        refinements: 0,
+        build_seconds: 0.0,
+    };
+    Ok(ComposedMap {
+        maps,
+        rotation,
+        boundary_nodes: z0,
+        boundary_images: images,
+        report,
+    })
+}
+
+/// Least-squares circle through points (Kåsa's algebraic fit, exact for points on a circle),
+/// with the largest radial deviation of the points from it.
+pub fn fit_circle(z: &[C64]) -> (Disk, f64) {
+    let n = z.len() as f64;
+    let mean = z.iter().sum::<C64>() / n;
+    // Minimise Σ (|p|² + D x + E y + F)² over D, E, F for p = z − mean.
+    let (mut sxx, mut sxy, mut syy, mut sx, mut sy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    let (mut sxr, mut syr, mut sr) = (0.0, 0.0, 0.0);
+    for p in z.iter().map(|w| w - mean) {
+        let r = p.norm_sqr();
+        sxx += p.re * p.re;
+        sxy += p.re * p.im;
+        syy += p.im * p.im;
+        sx += p.re;
+        sy += p.im;
+        sxr += p.re * r;
+        syr += p.im * r;
+        sr += r;
+    }
+    let a = [[sxx, sxy, sx], [sxy, syy, sy], [sx, sy, n]];
+    let rhs = [-sxr, -syr, -sr];
+    let [d, e, f] = solve3(a, rhs);
+    let center = mean + C64::new(-d / 2.0, -e / 2.0);
+    let radius = (d * d / 4.0 + e * e / 4.0 - f).sqrt();
+    let defect = z
+        .iter()
+        .map(|w| ((w - center).norm() - radius).abs())
+        .fold(0.0, f64::max);
+    (Disk { center, radius }, defect)
+}
+
+/// Solves a 3×3 system by Cramer's rule (well conditioned here: centred data).
+fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> [f64; 3] {
+    let det = |m: [[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(a);
+    let mut out = [0.0; 3];
+    for (k, o) in out.iter_mut().enumerate() {
+        let mut m = a;
+        for r in 0..3 {
+            m[r][k] = b[r];
+        }
+        *o = det(m) / d;
+    }
+    out
+}

@@ -1,0 +1,105 @@
+//! Simply connected maps against closed forms: ellipse exterior and interior, polynomial images.
+
+mod support;
+
+use conav::C64;
+use conav::conformal::nodes::sample;
+use conav::conformal::simply::SimpleMap;
+use conav::conformal::spectral::Spectral;
+use support::{ImageCircle, TestEllipse, Univalent};
+
+fn ellipse_exterior_exact(z: C64, a: f64, b: f64) -> (C64, C64) {
+    let c = (a * a - b * b).sqrt();
+    let s = (z - c).sqrt() * (z + c).sqrt();
+    ((z + s) / (a + b), (1.0 + z / s) / (a + b))
+}
+
+#[test]
+fn ellipse_exterior_matches_closed_form() {
+    let (a, b) = (2.0, 1.0);
+    let curve = TestEllipse { a, b, sense: -1.0 };
+    for n in [64, 128, 256] {
+        let (eta, deta) = sample(&curve, n);
+        let map =
+            SimpleMap::exterior(&eta, &deta, C64::new(0.0, 0.0), &Spectral::new(n)).expect("solve");
+        // Boundary correspondence: T(a cos t + i b sin t) = e^{it}.
+        let mut err_bd: f64 = 0.0;
+        for (j, w) in map.boundary_values().iter().enumerate() {
+            let (exact, _) = ellipse_exterior_exact(eta[j], a, b);
+            err_bd = err_bd.max((w - exact).norm());
+        }
+        let mut err: f64 = 0.0;
+        let mut err_d: f64 = 0.0;
+        for &d in &[1e-6, 1e-3, 0.05, 0.5, 3.0] {
+            for k in 0..37 {
+                let t = 0.17 * k as f64;
+                let p = C64::new(a * t.cos(), b * t.sin());
+                let normal = C64::new(b * t.cos(), a * t.sin())
+                    .unscale(C64::new(b * t.cos(), a * t.sin()).norm());
+                let z = p + d * normal;
+                let (w, dw) = map.eval(z);
+                let (we, dwe) = ellipse_exterior_exact(z, a, b);
+                err = err.max((w - we).norm());
+                err_d = err_d.max((dw - dwe).norm() / dwe.norm());
+            }
+        }
+        let scale_err = (map.scale() - 2.0 / (a + b)).abs();
+        println!(
+            "n={n}: boundary {err_bd:.2e}, values {err:.2e}, derivs {err_d:.2e}, T'(inf) {scale_err:.2e}"
+        );
+        if n >= 128 {
+            assert!(err_bd < 1e-13, "boundary err {err_bd:.2e} at n={n}");
+            assert!(err < 1e-12, "value err {err:.2e} at n={n}");
+            assert!(err_d < 1e-10, "derivative err {err_d:.2e} at n={n}");
+            assert!(scale_err < 1e-13, "T'(inf) err {scale_err:.2e} at n={n}");
+        }
+    }
+}
+
+#[test]
+fn ellipse_interior_derivative_at_center() {
+    let curve = TestEllipse {
+        a: 2.0,
+        b: 1.0,
+        sense: 1.0,
+    };
+    let n = 256;
+    let (eta, deta) = sample(&curve, n);
+    let map =
+        SimpleMap::interior(&eta, &deta, C64::new(0.0, 0.0), &Spectral::new(n)).expect("solve");
+    let err = (map.scale() - 0.825081524015791).abs();
+    assert!(err < 1e-13, "T'(0) err {err:.2e}");
+    let (w0, dw0) = map.eval(C64::new(0.0, 0.0));
+    assert!(w0.norm() < 1e-14, "T(0) = {w0}");
+    assert!(
+        (dw0 - 0.825081524015791).norm() < 1e-12,
+        "T'(0) by Cauchy = {dw0}"
+    );
+}
+
+#[test]
+fn polynomial_image_interior_is_inverse() {
+    let phi = Univalent::Quadratic(C64::new(0.3, 0.1));
+    let curve = ImageCircle {
+        phi,
+        center: C64::new(0.0, 0.0),
+        radius: 1.0,
+        sense: 1.0,
+    };
+    let n = 128;
+    let (eta, deta) = sample(&curve, n);
+    let map =
+        SimpleMap::interior(&eta, &deta, C64::new(0.0, 0.0), &Spectral::new(n)).expect("solve");
+    let mut err: f64 = 0.0;
+    let mut err_d: f64 = 0.0;
+    for k in 0..200 {
+        let r = 1.0 - 10f64.powf(-(k % 7) as f64) * 0.999;
+        let w = C64::from_polar(r, 0.31 * k as f64);
+        let z = phi.f(w);
+        let (t, dt) = map.eval(z);
+        err = err.max((t - w).norm());
+        err_d = err_d.max((dt - 1.0 / phi.df(w)).norm() * phi.df(w).norm());
+    }
+    assert!(err < 1e-13, "value err {err:.2e}");
+    assert!(err_d < 1e-11, "derivative err {err_d:.2e}");
+}
