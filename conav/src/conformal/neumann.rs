@@ -133,7 +133,7 @@ pub fn solve_riemann_hilbert(
     }
     let c = sum / n as f64;
     let finite = c.is_finite() && upsilon.iter().all(|u| u.is_finite());
-    finite.then(|| RhSolution {
+    finite.then_some(RhSolution {
         upsilon,
         c,
         c_spread: hi - lo,
