@@ -239,3 +239,31 @@ fn too_few_nodes_is_reported_not_returned() {
         Err(e) => panic!("unexpected error {e}"),
     }
 }
+
+#[test]
+fn compact_evaluator_agrees_with_composition_and_exact_map() {
+    let dom = CircleDomain { phi: Univalent::Koebe(C64::new(0.2, -0.15)), holes: holes(4) };
+    let map = build(&dom, &KoebeParams::default());
+    for &d in &[0.3, 1e-1, 1e-2, 1e-3, 1e-4, 1e-6, 1e-9] {
+        let (mut err, mut err_d, mut diff) = (0.0f64, 0.0f64, 0.0f64);
+        for k in 0..100 {
+            let e = C64::from_polar(1.0, 0.0628 * k as f64 + 0.01);
+            let mut ws = vec![(1.0 - d) * e];
+            for &(c, r) in &dom.holes {
+                ws.push(c + (r + d) * e);
+            }
+            for w in ws.into_iter().filter(|&w| dom.contains(w, 0.5 * d)) {
+                let z = dom.phi.f(w);
+                let (t, dt) = map.eval(z);
+                let (tc, _) = map.eval_composed(z);
+                let exact_d = 1.0 / dom.phi.df(w);
+                err = err.max((t - w).norm());
+                err_d = err_d.max((dt - exact_d).norm() / exact_d.norm());
+                diff = diff.max((t - tc).norm());
+            }
+        }
+        assert!(err < 1e-12, "compact T err {err:.2e} at distance {d:.0e}");
+        assert!(err_d < 1e-10, "compact T' rel err {err_d:.2e} at distance {d:.0e}");
+        assert!(diff < 1e-12, "compact vs composition {diff:.2e} at distance {d:.0e}");
+    }
+}

@@ -13,6 +13,7 @@
 
 use std::time::Instant;
 
+use super::barycentric::Barycentric;
 use super::nodes::{self, MAX_NODES, NodeCount};
 use super::simply::SimpleMap;
 use super::spectral::Spectral;
@@ -160,15 +161,24 @@ pub enum Progress<'a> {
     Sweep { sweep: usize, change: f64 },
 }
 
-/// The composition T = R ∘ T̂_n ∘ … ∘ T̂_1 of all simply connected maps of the iteration,
-/// followed by the final rotation R. Evaluation does not check where the point is.
+/// The map T built by the iteration.
+///
+/// Two evaluators: [`ComposedMap::eval_composed`], the composition R ∘ T̂_n ∘ … ∘ T̂_1 of all
+/// simply connected maps of the iteration and the final rotation R (sweeps·(M+1) barycentric
+/// sums), and [`ComposedMap::eval`], one barycentric Cauchy sum over all original boundary
+/// nodes with T's final boundary values and the chain-rule boundary values of T′ — the Cauchy
+/// formula of the multiply connected domain, accurate to rounding up to the boundaries and
+/// (M+1)·n operations per point. Neither checks where the point is.
 #[derive(Clone, Debug)]
 pub struct ComposedMap {
     maps: Vec<SimpleMap>,
+    compact: Barycentric,
     rotation: C64,
     /// Original boundary nodes and their final images, per boundary (outer first).
     boundary_nodes: Vec<Vec<C64>>,
+    boundary_tangents: Vec<Vec<C64>>,
     boundary_images: Vec<Vec<C64>>,
+    boundary_derivs: Vec<Vec<C64>>,
     report: KoebeReport,
 }
 
@@ -248,8 +258,14 @@ impl ComposedMap {
         }
     }
 
-    /// (T(z), T′(z)) by composing every map of the iteration; z must lie in the closed domain.
+    /// (T(z), T′(z)) from the boundary values of T (one Cauchy sum); z in the closed domain.
+    #[inline]
     pub fn eval(&self, z: C64) -> (C64, C64) {
+        self.compact.eval(z)
+    }
+
+    /// (T(z), T′(z)) by composing every map of the iteration (the reference evaluator).
+    pub fn eval_composed(&self, z: C64) -> (C64, C64) {
         let mut w = z;
         let mut dw = C64::new(1.0, 0.0);
         for map in &self.maps {
@@ -274,9 +290,19 @@ impl ComposedMap {
         &self.boundary_nodes
     }
 
+    /// η′ at the boundary nodes (domain on the left), per boundary (outer first).
+    pub fn boundary_tangents(&self) -> &[Vec<C64>] {
+        &self.boundary_tangents
+    }
+
     /// T at the boundary nodes, per boundary (outer first).
     pub fn boundary_images(&self) -> &[Vec<C64>] {
         &self.boundary_images
+    }
+
+    /// T′ at the boundary nodes, per boundary (outer first), by the chain rule.
+    pub fn boundary_derivs(&self) -> &[Vec<C64>] {
+        &self.boundary_derivs
     }
 }
 
@@ -342,6 +368,7 @@ fn iterate(
         .zip(counts)
         .map(|(c, &n)| nodes::sample(*c, n))
         .unzip();
+    let tangents = dz0.clone();
     let plans: Vec<Spectral> = counts.iter().map(|&n| Spectral::new(n)).collect();
     let mut state = State {
         z: z0.clone(),
@@ -423,6 +450,12 @@ fn iterate(
         .iter()
         .map(|z| z.iter().map(|w| rotation * w).collect())
         .collect();
+    let derivs: Vec<Vec<C64>> = state
+        .dz
+        .iter()
+        .zip(&tangents)
+        .map(|(dz, t)| dz.iter().zip(t).map(|(d, t)| rotation * d / t).collect())
+        .collect();
     let fits: Vec<(Disk, f64)> = images.iter().map(|z| fit_circle(z)).collect();
     let resolution: Vec<f64> = images
         .iter()
@@ -445,11 +478,16 @@ fn iterate(
         refinements: 0,
         build_seconds: 0.0,
     };
+    let cat = |v: &[Vec<C64>]| v.iter().flatten().copied().collect::<Vec<C64>>();
+    let compact = Barycentric::new(cat(&z0), cat(&tangents), cat(&images), cat(&derivs));
     Ok(ComposedMap {
         maps,
+        compact,
         rotation,
         boundary_nodes: z0,
+        boundary_tangents: tangents,
         boundary_images: images,
+        boundary_derivs: derivs,
         report,
     })
 }
