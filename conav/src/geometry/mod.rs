@@ -3,8 +3,54 @@
 //! A curve is a 2π-periodic map γ(t) with γ′(t) ≠ 0. Shapes are given in either orientation;
 //! [`Oriented`] fixes the orientation the numerics need (outer boundary counter-clockwise,
 //! obstacles clockwise, so that the workspace lies on the left).
+//!
+//! * [`circle`], [`ellipse`], [`polar`], [`fourier`], [`inverted_ellipse`], [`letter_c`] —
+//!   the shapes, each validating its parameters.
+//! * [`shape`] — [`Shape`], the enum over all shapes.
+//! * [`orientation`] — signed area, [`Orientation`], and [`Oriented`] (a curve, maybe reversed).
+//! * [`bounding_box`] — axis-aligned boxes.
+//! * [`region`] — [`Region`]: a validated, oriented workspace.
+//! * [`locate`] — point location and distances in a region.
+//! * [`interior`] — points deep inside obstacles and a default workspace centre.
+//! * [`error`] — [`ShapeError`] and [`GeometryError`].
+//! * `polyline`, `nearest`, `validate` (private) — sampled polylines with sag bounds, exact
+//!   nearest points, and the validation checks.
 
 use crate::C64;
+
+pub mod bounding_box;
+pub mod circle;
+pub mod ellipse;
+pub mod error;
+pub mod fourier;
+pub mod interior;
+pub mod inverted_ellipse;
+pub mod letter_c;
+pub mod locate;
+mod nearest;
+pub mod orientation;
+pub mod polar;
+mod polyline;
+pub mod region;
+pub mod shape;
+mod validate;
+
+pub use bounding_box::BoundingBox;
+pub use circle::Circle;
+pub use ellipse::Ellipse;
+pub use error::{
+    BoundaryName, DEGENERATE_SPEED_RELATIVE, GeometryError, MIN_GAP_RELATIVE, MIN_SIZE_RELATIVE,
+    ShapeError,
+};
+pub use fourier::{Fourier, FourierTerm};
+pub use inverted_ellipse::InvertedEllipse;
+pub use letter_c::LetterC;
+pub use locate::{NEAR_SEGMENTS, ON_BOUNDARY_TOL};
+pub use nearest::Foot;
+pub use orientation::{AREA_NODES, Direction, Orientation, Oriented, orientation, signed_area};
+pub use polar::{Polar, RadiusTerm};
+pub use region::{Gap, Region};
+pub use shape::{MAX_SAMPLES, MIN_SAMPLES, Shape};
 
 /// A smooth closed curve γ: [0, 2π) → ℂ with exact first and second derivatives.
 pub trait Curve: Send + Sync + std::fmt::Debug {
