@@ -41,7 +41,10 @@ fn build(dom: &CircleDomain, nodes: NodeCount) -> ComposedMap {
         obstacle_points: dom.holes.iter().map(|&(c, _)| dom.phi.f(c)).collect(),
         center: C64::new(0.0, 0.0),
     };
-    let params = KoebeParams { nodes, ..KoebeParams::default() };
+    let params = KoebeParams {
+        nodes,
+        ..KoebeParams::default()
+    };
     ComposedMap::compute(&domain, &params, &mut |_| {}).expect("converges")
 }
 
@@ -50,7 +53,10 @@ fn benches(c: &mut Criterion) {
     let mut group = c.benchmark_group("build_vs_obstacles");
     group.sample_size(10);
     for m in [1, 2, 4, 8, 12] {
-        let dom = CircleDomain { phi, holes: grid_holes(m) };
+        let dom = CircleDomain {
+            phi,
+            holes: grid_holes(m),
+        };
         group.bench_with_input(BenchmarkId::from_parameter(m), &dom, |b, dom| {
             b.iter(|| black_box(build(dom, NodeCount::Auto)))
         });
@@ -59,7 +65,10 @@ fn benches(c: &mut Criterion) {
 
     let mut group = c.benchmark_group("build_vs_nodes_4_obstacles");
     group.sample_size(10);
-    let dom = CircleDomain { phi, holes: grid_holes(4) };
+    let dom = CircleDomain {
+        phi,
+        holes: grid_holes(4),
+    };
     for n in [128, 256, 512, 1024] {
         group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, &n| {
             b.iter(|| black_box(build(&dom, NodeCount::Fixed(n))))
@@ -69,7 +78,9 @@ fn benches(c: &mut Criterion) {
 
     let map = build(&dom, NodeCount::Auto);
     let z = phi.f(C64::new(0.1, 0.2));
-    c.bench_function("eval_compact_4_obstacles", |b| b.iter(|| black_box(map.eval(black_box(z)))));
+    c.bench_function("eval_compact_4_obstacles", |b| {
+        b.iter(|| black_box(map.eval(black_box(z))))
+    });
     c.bench_function("eval_composed_4_obstacles", |b| {
         b.iter(|| black_box(map.eval_composed(black_box(z))))
     });

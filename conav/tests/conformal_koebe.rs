@@ -242,7 +242,10 @@ fn too_few_nodes_is_reported_not_returned() {
 
 #[test]
 fn compact_evaluator_agrees_with_composition_and_exact_map() {
-    let dom = CircleDomain { phi: Univalent::Koebe(C64::new(0.2, -0.15)), holes: holes(4) };
+    let dom = CircleDomain {
+        phi: Univalent::Koebe(C64::new(0.2, -0.15)),
+        holes: holes(4),
+    };
     let map = build(&dom, &KoebeParams::default());
     for &d in &[0.3, 1e-1, 1e-2, 1e-3, 1e-4, 1e-6, 1e-9] {
         let (mut err, mut err_d, mut diff) = (0.0f64, 0.0f64, 0.0f64);
@@ -263,7 +266,13 @@ fn compact_evaluator_agrees_with_composition_and_exact_map() {
             }
         }
         assert!(err < 1e-12, "compact T err {err:.2e} at distance {d:.0e}");
-        assert!(err_d < 1e-10, "compact T' rel err {err_d:.2e} at distance {d:.0e}");
-        assert!(diff < 1e-12, "compact vs composition {diff:.2e} at distance {d:.0e}");
+        assert!(
+            err_d < 1e-10,
+            "compact T' rel err {err_d:.2e} at distance {d:.0e}"
+        );
+        assert!(
+            diff < 1e-12,
+            "compact vs composition {diff:.2e} at distance {d:.0e}"
+        );
     }
 }

@@ -179,7 +179,7 @@ pub struct ComposedMap {
     boundary_tangents: Vec<Vec<C64>>,
     boundary_images: Vec<Vec<C64>>,
     boundary_derivs: Vec<Vec<C64>>,
-    report: KoebeReport,
+    pub(super) report: KoebeReport,
 }
 
 impl ComposedMap {
@@ -240,7 +240,10 @@ impl ComposedMap {
                 };
                 if !targets.is_empty() {
                     for b in targets {
-                        counts[b] = (2 * counts[b]).min(MAX_NODES);
+                        counts[b] = nodes::refined_count(
+                            &map.boundary_circle_coordinates(b),
+                            params.tolerance,
+                        );
                     }
                     refinements += 1;
                     continue;
@@ -288,6 +291,20 @@ impl ComposedMap {
     /// Original boundary nodes, per boundary (outer first).
     pub fn boundary_nodes(&self) -> &[Vec<C64>] {
         &self.boundary_nodes
+    }
+
+    /// Final images of boundary `b`'s nodes relative to their fitted circle, (T − c)/r: unit
+    /// complex numbers whose spectrum shows how well the boundary correspondence is resolved.
+    fn boundary_circle_coordinates(&self, b: usize) -> Vec<C64> {
+        let disk = if b == 0 {
+            fit_circle(&self.boundary_images[0]).0
+        } else {
+            self.report.circles[b - 1]
+        };
+        self.boundary_images[b]
+            .iter()
+            .map(|w| (w - disk.center) / disk.radius)
+            .collect()
     }
 
     /// η′ at the boundary nodes (domain on the left), per boundary (outer first).

@@ -2,8 +2,7 @@
 //! neighbouring boundaries, so that a user never has to tune it.
 //!
 //! * Resolution: the smallest power of two n at which the Fourier coefficients of η sampled at
-//!   n points have decayed to [`CURVE_TAIL`] (relative) in the top quarter of the band, times a
-//!   safety factor of two (the map's boundary correspondence is less smooth than the curve).
+//!   n points have decayed to [`CURVE_TAIL`] (relative) in the top quarter of the band.
 //! * Crowding: the node spacing max|η′|·2π/n at most [`GAP_FRACTION`] of the smallest gap to
 //!   another boundary (close boundaries need spacing below the gap, MATH-NOTES).
 //!
@@ -20,8 +19,9 @@ use crate::geometry::Curve;
 pub const MIN_NODES: usize = 64;
 /// Most nodes on any boundary: a dense solve of this size takes about a second.
 pub const MAX_NODES: usize = 4096;
-/// Relative Fourier tail at which a sampled curve counts as resolved.
-pub const CURVE_TAIL: f64 = 1e-15;
+/// Relative Fourier tail at which a sampled curve counts as resolved (rounding noise alone
+/// gives ~1e-16·√n, so a stricter bound would double n for nothing).
+pub const CURVE_TAIL: f64 = 1e-14;
 /// Node spacing as a fraction of the gap to the nearest other boundary.
 pub const GAP_FRACTION: f64 = 0.5;
 /// Samples per curve for estimating gaps.
@@ -61,6 +61,28 @@ pub fn spectral_tail(values: &[C64]) -> f64 {
     decay[from..].iter().copied().fold(0.0, f64::max) / peak
 }
 
+/// Nodes at which samples now taken at `values.len()` nodes would have a relative spectral tail
+/// below `tol`, extrapolating the geometric decay seen between the last two eighths of the
+/// band (a quadrupling when no decay is visible). Never fewer than twice the current count.
+pub fn refined_count(values: &[C64], tol: f64) -> usize {
+    let n = values.len();
+    let decay = Spectral::new(n).coefficient_decay(values);
+    let peak = decay.iter().copied().fold(0.0, f64::max);
+    let half = decay.len();
+    let block = |from: usize, to: usize| decay[from..to].iter().copied().fold(0.0, f64::max) / peak;
+    let (t1, t2) = (block(half / 2, 3 * half / 4), block(3 * half / 4, half));
+    let target = if t2 > 0.0 && t1 > t2 && t2 > tol {
+        // Each further eighth of the band multiplies the tail by t2/t1.
+        let blocks = ((tol / t2).ln() / (t2 / t1).ln()).ceil().max(1.0);
+        // The top quarter of the new band must start beyond the resolved wave number.
+        let resolved = half as f64 + blocks * (half as f64 / 4.0);
+        (8.0 / 3.0 * resolved).ceil() as usize
+    } else {
+        4 * n
+    };
+    target.next_power_of_two().max(2 * n).min(MAX_NODES)
+}
+
 /// Nodes needed to resolve the curve itself.
 pub fn resolution_nodes(curve: &dyn Curve) -> usize {
     let mut n = MIN_NODES / 2;
@@ -71,7 +93,7 @@ pub fn resolution_nodes(curve: &dyn Curve) -> usize {
         }
         n *= 2;
     }
-    (2 * n).clamp(MIN_NODES, MAX_NODES)
+    n.clamp(MIN_NODES, MAX_NODES)
 }
 
 /// Automatic node counts for a set of boundaries (outer first).
