@@ -105,6 +105,12 @@ fn demo_figure_saves_svg_and_png() {
     let png = Pixmap::decode_png(&std::fs::read(&saved.png).unwrap()).expect("decode the PNG");
     assert_eq!((png.width(), png.height()), fig.size_px());
     assert!(svg.contains("Workspace and navigation function"));
+    for label in ["trajectory 1", "trajectory 2", "start", "goal", "obstacle"] {
+        assert!(
+            svg.contains(&format!(">\n{label}\n<")),
+            "legend text {label:?}"
+        );
+    }
     let scaled = fig.clone().png_scale(2.0).to_png_bytes().unwrap();
     let scaled = Pixmap::decode_png(&scaled).unwrap();
     let (w, h) = fig.size_px();
@@ -220,6 +226,55 @@ fn png_shows_filled_obstacles_and_exterior() {
         .filter(|&(x, y)| png.pixel(x, y).unwrap().red() < 100)
         .count();
     assert!(dark > 100, "only {dark} dark pixels in the title row");
+}
+
+#[test]
+fn exterior_fill_is_clipped_to_the_plot_when_the_boundary_leaves_it() {
+    // Zoomed in on the right half of the unit disk: the outer circle crosses the frame.
+    let b = Bounds::new(C64::new(0.3, -0.4), C64::new(1.2, 0.9)).unwrap();
+    let mut fig = Figure::new(b, 300);
+    fig.fill_outside(&circle(C64::new(0.0, 0.0), 1.0, 300), Fill::EXTERIOR)
+        .polyline(
+            &[C64::new(0.5, 0.0), C64::new(2.0, 0.5)],
+            Stroke::new(Color::BLACK, 3.0),
+        );
+    let png = Pixmap::decode_png(&fig.to_png_bytes().unwrap()).unwrap();
+    let rgb = |p: C64| {
+        let (x, y) = fig.to_pixel(p);
+        let c = png.pixel(x as u32, y as u32).unwrap();
+        (c.red(), c.green(), c.blue())
+    };
+    assert_eq!(
+        rgb(C64::new(1.1, 0.8)),
+        (0xe4, 0xe4, 0xe4),
+        "outside the disk"
+    );
+    assert_eq!(
+        rgb(C64::new(1.15, -0.35)),
+        (0xe4, 0xe4, 0xe4),
+        "outside the disk"
+    );
+    assert_eq!(rgb(C64::new(0.5, -0.2)), (255, 255, 255), "inside the disk");
+    assert_eq!(
+        rgb(C64::new(0.35, 0.85)),
+        (255, 255, 255),
+        "inside the disk"
+    );
+    // Nothing spills into the margins: the corner of the image and the area right of the frame
+    // where the line would continue are white.
+    let (w, _) = fig.size_px();
+    // The line leaves through the right edge at y = 0.7/3.
+    let (x_frame, y_exit) = fig.to_pixel(C64::new(1.2, 0.7 / 3.0));
+    let c = png.pixel(x_frame as u32 - 2, y_exit as u32).unwrap();
+    assert!(c.red() < 80, "the line reaches the frame");
+    for (x, y) in [(1, 1), (w - 2, y_exit as u32), (w - 2, 1)] {
+        let c = png.pixel(x, y).unwrap();
+        assert_eq!(
+            (c.red(), c.green(), c.blue()),
+            (255, 255, 255),
+            "margin pixel ({x}, {y})"
+        );
+    }
 }
 
 #[test]

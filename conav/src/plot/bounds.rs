@@ -90,21 +90,29 @@ impl Bounds {
     }
 }
 
-/// Tick positions on [lo, hi] with at most `max_intervals` steps of a 1–2–5 size, and the
-/// number of decimals that prints them all exactly.
-pub(crate) fn nice_ticks(lo: f64, hi: f64, max_intervals: usize) -> (Vec<f64>, usize) {
-    let span = hi - lo;
-    let raw = span / max_intervals.max(1) as f64;
-    let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0]
-        .iter()
-        .map(|m| m * mag)
-        .find(|s| *s >= raw * (1.0 - 1e-9))
-        .unwrap_or(10.0 * mag);
-    // Decimals: enough for the step (2.5 never occurs, so one digit per power of ten suffices).
+/// Tick positions on [lo, hi]: the smallest step of a 1–2–5 size that gives at most
+/// `max_ticks` ticks (at least 2), and the number of decimals that prints them all exactly.
+pub(crate) fn nice_ticks(lo: f64, hi: f64, max_ticks: usize) -> (Vec<f64>, usize) {
+    let max_ticks = max_ticks.max(2);
+    let ticks_with = |step: f64| {
+        let first = (lo / step - 1e-9).ceil() as i64;
+        let last = (hi / step + 1e-9).floor() as i64;
+        (first, last)
+    };
+    // Start a decade below the step that spreads max_ticks evenly, and grow.
+    let mut mag = 10f64.powf(((hi - lo) / max_ticks as f64).log10().floor() - 1.0);
+    let step = 'search: loop {
+        for m in [1.0, 2.0, 5.0] {
+            let (first, last) = ticks_with(m * mag);
+            if last - first < max_ticks as i64 {
+                break 'search m * mag;
+            }
+        }
+        mag *= 10.0;
+    };
+    // Decimals: enough for the step (steps are 1, 2 or 5 × 10ᵏ, one digit per decade).
     let decimals = (-step.log10().floor()).max(0.0) as usize;
-    let first = (lo / step - 1e-9).ceil() as i64;
-    let last = (hi / step + 1e-9).floor() as i64;
+    let (first, last) = ticks_with(step);
     let ticks = (first..=last).map(|k| k as f64 * step).collect();
     (ticks, decimals)
 }
@@ -129,11 +137,15 @@ mod tests {
         let (t, d) = nice_ticks(-1.1, 1.1, 6);
         assert_eq!(t, vec![-1.0, -0.5, 0.0, 0.5, 1.0], "ticks {t:?}");
         assert_eq!(d, 1);
-        let (t, d) = nice_ticks(0.0, 10.0, 5);
+        let (t, d) = nice_ticks(0.0, 10.0, 6);
         assert_eq!(t, vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0], "ticks {t:?}");
         assert_eq!(d, 0);
-        let (t, _) = nice_ticks(-1.2, 1.2, 6);
+        let (t, d) = nice_ticks(-1.1, 1.1, 3);
+        assert_eq!(t, vec![-1.0, 0.0, 1.0], "ticks {t:?}");
+        assert_eq!(d, 0);
+        let (t, d) = nice_ticks(0.013, 0.0171, 5);
         assert_eq!(t.len(), 5, "ticks {t:?}");
+        assert_eq!(d, 3);
     }
 
     #[test]

@@ -45,8 +45,8 @@ const TICK_LEN: f64 = 4.0;
 const TICK_GAP: f64 = 3.0;
 const AXIS_GAP: f64 = 6.0;
 const TITLE_GAP: f64 = 8.0;
-/// Preferred distance between ticks; the 1–2–5 rule picks the step at or above it.
-const TICK_SPACING_PX: f64 = 70.0;
+/// Smallest preferred distance between ticks; the 1–2–5 rule picks the step at or above it.
+const TICK_SPACING_PX: f64 = 80.0;
 const FRAME: Stroke = Stroke::new(Color::DARK_GREY, 0.8);
 
 /// The SVG backend's text anchors put the baseline at +0.25 em (VPos::Center, "0.5ex") and
@@ -70,8 +70,10 @@ pub(crate) struct Layout {
     y_ticks: (Vec<f64>, usize),
 }
 
-fn intervals(length_px: f64) -> usize {
-    ((length_px / TICK_SPACING_PX).floor() as usize).max(2)
+/// At most this many ticks on an axis `length_px` long; at least 3, so a small panel still
+/// shows a scale.
+fn max_ticks(length_px: f64) -> usize {
+    ((length_px / TICK_SPACING_PX).floor() as usize + 1).max(3)
 }
 
 impl Layout {
@@ -84,8 +86,8 @@ impl Layout {
         // labels: count ticks on a first guess of the plot size, which is close enough.
         let guess_w = 0.8 * width;
         let guess_h = guess_w * b.height() / b.width();
-        let x_ticks = nice_ticks(b.x_min(), b.x_max(), intervals(guess_w));
-        let y_ticks = nice_ticks(b.y_min(), b.y_max(), intervals(guess_h));
+        let x_ticks = nice_ticks(b.x_min(), b.x_max(), max_ticks(guess_w));
+        let y_ticks = nice_ticks(b.y_min(), b.y_max(), max_ticks(guess_h));
 
         let label_widths = |(ticks, d): &(Vec<f64>, usize)| -> Vec<f64> {
             ticks
