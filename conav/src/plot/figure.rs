@@ -8,7 +8,7 @@ use super::contour::{Closure, ContourLine, contour_lines_at};
 use super::style::{
     ContourStyle, Fill, LegendKey, LegendPosition, Marker, MarkerStyle, Stroke, TextStyle,
 };
-use super::{Bounds, PlotError, ScalarGrid, output, raster, render};
+use super::{Bounds, PlotError, ScalarGrid, layout, output, raster, render};
 use crate::C64;
 use std::path::{Path, PathBuf};
 
@@ -165,13 +165,13 @@ impl Figure {
 
     /// The output size (width, height) in pixels of the SVG (and of the PNG at scale 1).
     pub fn size_px(&self) -> (u32, u32) {
-        render::Layout::of(self).size_px()
+        layout::Layout::of(self).size_px()
     }
 
     /// Where the world point `p` lands in the output image, in pixels from the top-left
     /// corner (x right, y down).
     pub fn to_pixel(&self, p: C64) -> (f64, f64) {
-        render::Layout::of(self).to_pixel(p)
+        layout::Layout::of(self).to_pixel(p)
     }
 
     /// Shades everything outside the closed curve `boundary` (the workspace's outer boundary)

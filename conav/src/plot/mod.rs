@@ -12,7 +12,9 @@
 //! * [`style`] — colours, palette, strokes, fills, markers, text and legend styles.
 //! * [`figure`] — the [`Figure`] builder and saving.
 //! * [`panel`] — several figures in one image ([`Panel`]).
-//! * `render` — layout and drawing with plotters; `clip` — clipping and simplification;
+//! * `layout` — margins, plot rectangle and ticks; `render` — drawing with plotters;
+//!   `legend` — the legend box;
+//!   `clip` — clipping and simplification;
 //!   `raster` — SVG → PNG; `font` — the embedded font; `output` — atomic writes.
 //! * [`error`] — [`PlotError`].
 //!
@@ -55,6 +57,8 @@ pub mod error;
 pub mod figure;
 mod font;
 pub mod grid;
+mod layout;
+mod legend;
 mod output;
 pub mod panel;
 mod raster;

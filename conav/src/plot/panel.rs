@@ -2,7 +2,8 @@
 //! step of a sweep), with an optional overall title.
 
 use super::figure::{SavedFiles, save_svg_and_png};
-use super::render::{self, Layout, MARGIN_PX, SUPERSAMPLE, TITLE_HEIGHT};
+use super::layout::{Layout, MARGIN, TITLE_HEIGHT};
+use super::render::{self, SUPERSAMPLE};
 use super::{Figure, PlotError, raster};
 use std::path::Path;
 
@@ -67,7 +68,7 @@ impl<'a> Panel<'a> {
             row_h[k / self.columns] = row_h[k / self.columns].max(h);
         }
         let top = match self.title {
-            Some(_) => (MARGIN_PX + TITLE_HEIGHT).ceil() as u32,
+            Some(_) => (MARGIN + TITLE_HEIGHT).ceil() as u32,
             None => 0,
         };
         let offset = |sizes: &[u32], n: usize| sizes[..n].iter().sum::<u32>();

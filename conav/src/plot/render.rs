@@ -1,4 +1,5 @@
-//! Drawing a figure with plotters on its SVG backend: layout, items, axes, title, legend.
+//! Drawing a figure with plotters on its SVG backend: items, axes, title (the legend is in
+//! `legend.rs`, the placement of everything in `layout.rs`).
 //!
 //! plotters' backend coordinates are integers. To keep curves at sub-pixel precision, a figure
 //! is drawn in a coordinate system [`SUPERSAMPLE`] times finer than its output pixels, and the
@@ -6,19 +7,17 @@
 //! widths and font sizes are scaled to match. Viewers and the PNG renderer then see smooth
 //! curves with 1/8-pixel vertices.
 //!
-//! Layout (output pixels): the plot rectangle has the world's aspect ratio (one scale for x
-//! and y); the tick labels, axis labels and title around it set the margins. World items are
-//! clipped to the plot rectangle and simplified to [`SIMPLIFY_TOLERANCE_PX`] before drawing.
+//! World items are clipped to the plot rectangle and simplified to [`SIMPLIFY_TOLERANCE_PX`]
+//! before drawing.
 
-use super::bounds::{nice_ticks, tick_label};
+use super::bounds::tick_label;
 use super::clip::{clip_polygon, clip_polyline, simplify};
 use super::contour::Closure;
-use super::figure::{Item, LegendEntry, Side};
+use super::figure::{Item, Side};
 use super::font::{self, FAMILY};
-use super::style::{
-    Color, Fill, LegendKey, LegendPosition, Marker, MarkerStyle, Placement, Stroke,
-};
-use super::{Bounds, Figure, PlotError};
+use super::layout::*;
+use super::style::{Color, Fill, Marker, MarkerStyle, Placement, Stroke};
+use super::{Figure, PlotError};
 use crate::C64;
 use plotters::backend::SVGBackend;
 use plotters::coord::Shift;
@@ -33,119 +32,6 @@ const K: f64 = SUPERSAMPLE as f64;
 
 /// Lines are simplified until no dropped vertex is farther than this from the drawn line.
 pub const SIMPLIFY_TOLERANCE_PX: f64 = 0.1;
-
-// Typography and spacing, in output pixels.
-const TICK_FONT: f64 = 11.0;
-const AXIS_FONT: f64 = 12.0;
-const TITLE_FONT: f64 = 13.5;
-const LEGEND_FONT: f64 = 11.0;
-pub(crate) const MARGIN_PX: f64 = 8.0;
-const MARGIN: f64 = MARGIN_PX;
-const TICK_LEN: f64 = 4.0;
-const TICK_GAP: f64 = 3.0;
-const AXIS_GAP: f64 = 6.0;
-const TITLE_GAP: f64 = 8.0;
-/// Smallest preferred distance between ticks; the 1–2–5 rule picks the step at or above it.
-const TICK_SPACING_PX: f64 = 80.0;
-const FRAME: Stroke = Stroke::new(Color::DARK_GREY, 0.8);
-
-/// The SVG backend's text anchors put the baseline at +0.25 em (VPos::Center, "0.5ex") and
-/// −0.25 em (VPos::Bottom, "−0.5ex") from the anchor, and glyph tops near it (VPos::Top,
-/// "0.76em"). Digits are 0.73 em tall, so vertically centred digits sit this much (in em)
-/// too high under VPos::Center.
-const DIGIT_CENTER_SHIFT_EM: f64 = 0.115;
-
-/// Where everything goes, in output pixels.
-pub(crate) struct Layout {
-    width: u32,
-    height: u32,
-    left: f64,
-    top: f64,
-    plot_w: f64,
-    plot_h: f64,
-    /// Pixels per world unit, both axes.
-    scale: f64,
-    bounds: Bounds,
-    x_ticks: (Vec<f64>, usize),
-    y_ticks: (Vec<f64>, usize),
-}
-
-/// At most this many ticks on an axis `length_px` long; at least 3, so a small panel still
-/// shows a scale.
-fn max_ticks(length_px: f64) -> usize {
-    ((length_px / TICK_SPACING_PX).floor() as usize + 1).max(3)
-}
-
-impl Layout {
-    pub(crate) fn of(fig: &Figure) -> Layout {
-        let b = fig.bounds;
-        let width = fig.width_px as f64;
-        let (x_desc, y_desc) = (&fig.axis_labels.0, &fig.axis_labels.1);
-
-        // The tick counts need the plot size, which needs the margins, which need the tick
-        // labels: count ticks on a first guess of the plot size, which is close enough.
-        let guess_w = 0.8 * width;
-        let guess_h = guess_w * b.height() / b.width();
-        let x_ticks = nice_ticks(b.x_min(), b.x_max(), max_ticks(guess_w));
-        let y_ticks = nice_ticks(b.y_min(), b.y_max(), max_ticks(guess_h));
-
-        let label_widths = |(ticks, d): &(Vec<f64>, usize)| -> Vec<f64> {
-            ticks
-                .iter()
-                .map(|&t| font::text_width(&tick_label(t, *d), TICK_FONT))
-                .collect()
-        };
-        let y_label_w = label_widths(&y_ticks).into_iter().fold(0.0, f64::max);
-        let y_desc_w = if y_desc.is_empty() {
-            0.0
-        } else {
-            AXIS_FONT + AXIS_GAP
-        };
-        let left = MARGIN + y_desc_w + y_label_w + TICK_GAP + TICK_LEN;
-        // Room for half of the last x tick label, which may be centred on the right edge.
-        let last_x_label = label_widths(&x_ticks).last().copied().unwrap_or(0.0);
-        let right = MARGIN.max(0.5 * last_x_label + 2.0);
-        let plot_w = (width - left - right).max(16.0);
-        let scale = plot_w / b.width();
-        let plot_h = b.height() * scale;
-
-        let title_h = match fig.title {
-            Some(_) => TITLE_HEIGHT,
-            None => 0.0,
-        };
-        let top = MARGIN + title_h;
-        let x_desc_h = if x_desc.is_empty() {
-            0.0
-        } else {
-            AXIS_GAP + AXIS_FONT
-        };
-        let bottom = TICK_LEN + TICK_GAP + TICK_FONT + x_desc_h + MARGIN;
-        Layout {
-            width: fig.width_px,
-            height: (top + plot_h + bottom).ceil() as u32,
-            left,
-            top,
-            plot_w,
-            plot_h,
-            scale,
-            bounds: b,
-            x_ticks,
-            y_ticks,
-        }
-    }
-
-    pub(crate) fn size_px(&self) -> (u32, u32) {
-        (self.width, self.height)
-    }
-
-    /// World point → output pixel (y down).
-    pub(crate) fn to_pixel(&self, p: C64) -> (f64, f64) {
-        (
-            self.left + (p.re - self.bounds.x_min()) * self.scale,
-            self.top + (self.bounds.y_max() - p.im) * self.scale,
-        )
-    }
-}
 
 /// Builds an SVG document of `size_px` output pixels, drawing with `draw` on its root area
 /// (in drawing units, [`SUPERSAMPLE`] per pixel).
@@ -247,9 +133,6 @@ pub(crate) fn draw_figure(
     Ok(())
 }
 
-/// The height a title takes above a plot or panel, in output pixels.
-pub(crate) const TITLE_HEIGHT: f64 = TITLE_FONT + TITLE_GAP;
-
 /// Draws `title` centred on `center_x` at the top margin of `area`.
 pub(crate) fn draw_title(
     area: &DrawingArea<SVGBackend<'_>, Shift>,
@@ -265,9 +148,9 @@ pub(crate) fn draw_title(
 }
 
 /// Draws in output pixels or world coordinates on one figure's area.
-struct Pen<'a, 'b> {
-    area: &'a DrawingArea<SVGBackend<'b>, Shift>,
-    layout: &'a Layout,
+pub(crate) struct Pen<'a, 'b> {
+    pub(crate) area: &'a DrawingArea<SVGBackend<'b>, Shift>,
+    pub(crate) layout: &'a Layout,
 }
 
 fn rgba(c: Color) -> RGBAColor {
@@ -337,7 +220,7 @@ impl Pen<'_, '_> {
         SIMPLIFY_TOLERANCE_PX / self.layout.scale
     }
 
-    fn path_px(&self, pts: &[(f64, f64)], stroke: Stroke) -> Result<(), PlotError> {
+    pub(crate) fn path_px(&self, pts: &[(f64, f64)], stroke: Stroke) -> Result<(), PlotError> {
         let path = du_path(pts.iter().copied());
         if path.len() < 2 || stroke.width <= 0.0 {
             return Ok(());
@@ -345,7 +228,7 @@ impl Pen<'_, '_> {
         Self::draw_err(self.area.draw(&PathElement::new(path, line_style(stroke))))
     }
 
-    fn polygon_px(&self, pts: &[(f64, f64)], color: Color) -> Result<(), PlotError> {
+    pub(crate) fn polygon_px(&self, pts: &[(f64, f64)], color: Color) -> Result<(), PlotError> {
         let poly = du_path(pts.iter().copied());
         if poly.len() < 3 {
             return Ok(());
@@ -456,7 +339,7 @@ impl Pen<'_, '_> {
         }
     }
 
-    fn marker(
+    pub(crate) fn marker(
         &self,
         (x, y): (f64, f64),
         marker: Marker,
@@ -513,7 +396,7 @@ impl Pen<'_, '_> {
         }
     }
 
-    fn text(
+    pub(crate) fn text(
         &self,
         text: &str,
         at: (f64, f64),
@@ -595,70 +478,5 @@ impl Pen<'_, '_> {
             Pos::new(HPos::Center, VPos::Top),
             FontTransform::Rotate270,
         )
-    }
-
-    fn legend(&self, entries: &[LegendEntry], position: LegendPosition) -> Result<(), PlotError> {
-        const PAD: f64 = 6.0;
-        const KEY_W: f64 = 20.0;
-        const KEY_GAP: f64 = 6.0;
-        const INSET: f64 = 6.0;
-        let row_h = 1.45 * LEGEND_FONT;
-        let text_w = entries
-            .iter()
-            .map(|e| font::text_width(&e.label, LEGEND_FONT))
-            .fold(0.0, f64::max);
-        let (w, h) = (
-            2.0 * PAD + KEY_W + KEY_GAP + text_w,
-            PAD + entries.len() as f64 * row_h,
-        );
-        let l = self.layout;
-        let (left, right) = (l.left + INSET, l.left + l.plot_w - INSET - w);
-        let (top, bottom) = (l.top + INSET, l.top + l.plot_h - INSET - h);
-        let (bx, by) = match position {
-            LegendPosition::UpperRight => (right, top),
-            LegendPosition::UpperLeft => (left, top),
-            LegendPosition::LowerRight => (right, bottom),
-            LegendPosition::LowerLeft => (left, bottom),
-        };
-        let frame = [(bx, by), (bx + w, by), (bx + w, by + h), (bx, by + h)];
-        self.polygon_px(&frame, Color::WHITE.with_alpha(0.9))?;
-        let mut ring = frame.to_vec();
-        ring.push(frame[0]);
-        self.path_px(&ring, Stroke::new(Color::rgb(0x99, 0x99, 0x99), 0.6))?;
-
-        for (k, entry) in entries.iter().enumerate() {
-            let cy = by + 0.5 * PAD + (k as f64 + 0.5) * row_h;
-            let kx = bx + PAD;
-            match entry.key {
-                LegendKey::Line(stroke) => self.path_px(&[(kx, cy), (kx + KEY_W, cy)], stroke)?,
-                LegendKey::Marker(marker, style) => {
-                    let style = MarkerStyle {
-                        size: style.size.min(row_h - 2.0),
-                        ..style
-                    };
-                    self.marker((kx + 0.5 * KEY_W, cy), marker, style)?
-                }
-                LegendKey::Area(fill) => {
-                    let (x0, x1) = (kx + 2.0, kx + KEY_W - 2.0);
-                    let (y0, y1) = (cy - 0.3 * row_h, cy + 0.3 * row_h);
-                    let rect = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)];
-                    self.polygon_px(&rect, fill.color)?;
-                    if let Some(edge) = fill.edge {
-                        let mut ring = rect.to_vec();
-                        ring.push(rect[0]);
-                        self.path_px(&ring, edge)?;
-                    }
-                }
-            }
-            let at = (kx + KEY_W + KEY_GAP, cy);
-            self.text(
-                &entry.label,
-                at,
-                LEGEND_FONT,
-                Color::BLACK,
-                (HPos::Left, VPos::Center),
-            )?;
-        }
-        Ok(())
     }
 }
