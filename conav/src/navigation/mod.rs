@@ -1,1 +1,22 @@
-//! (under construction)
+//! Navigation functions: Koditschek–Rimon on the sphere world, pulled back through the map.
+//!
+//! * [`function`] — φ = γ/(γᵏ + β)^{1/k} on a sphere world, with gradient and Hessian.
+//! * [`pullback`] — φ ∘ T on the workspace for a workspace goal (T(goal) computed once).
+//! * [`critical`] — the check that an exponent k leaves no spurious minimum, and the choice of k.
+//! * [`error`] — construction errors.
+//! * `testing` — exact maps for tests and benchmarks (hidden, not a supported API).
+
+pub mod critical;
+pub mod error;
+pub mod function;
+pub mod pullback;
+#[doc(hidden)]
+pub mod testing;
+
+pub use critical::{
+    CriticalKind, CriticalPoint, CriticalPointParams, CriticalPointReport, DescentSummary,
+    ExponentChoice, check_critical_points, choose_exponent,
+};
+pub use error::{NavigationError, ObstacleDefect};
+pub use function::{DEFAULT_EXPONENT, MAX_EXPONENT, NavJet, NavValue, NavigationFunction, Sym2};
+pub use pullback::{PulledBack, PulledValue};
