@@ -1,0 +1,438 @@
+//! The simulation driver: adaptive Dormand–Prince integration of a robot under its feedback law,
+//! with a safety test on every trial step.
+//!
+//! Safety: a trial step is rejected (and shrunk) unless every stage point, including the new
+//! point, (a) lies within `clearance_fraction` × (smallest clearance at the step's start) of the
+//! start — the ball of that radius is free, so the straight segment to every sample is free —,
+//! (b) is `Location::Inside` by the map's `locate`, and (c) can be evaluated. After acceptance the
+//! clearances of the new point are computed; a non-positive one is a `SimError::LeftWorkspace`
+//! (it can only mean that `locate` and `clearances` disagree), never a result.
+//!
+//! Step control: standard (error ≤ 1 accepts; h ← h · clamp(0.9 err^{−1/5}, 0.2, 5), no growth
+//! right after a rejection). Stops: goal reached, stall (Lyapunov function flat over a window),
+//! time limit, step budget, observer.
+
+use super::dopri::{self, ERROR_EXPONENT, Tolerance};
+use super::observer::{Flow, NoObserver, Observer, Progress};
+use super::params::SimParams;
+use super::record::{RunRecord, Sample, SimError, Start, StopReason};
+use crate::C64;
+use crate::control::{Dynamic, Kinematic, RobotModel};
+use crate::navigation::PulledBack;
+use crate::transform::{BoundaryRole, EvalError, Location, Transformation};
+
+/// Runs robots on one pulled-back navigation function with fixed settings.
+#[derive(Debug)]
+pub struct Simulator<'n, 'a, T: Transformation + ?Sized> {
+    nav: &'n PulledBack<'a, T>,
+    robot: RobotModel,
+    params: SimParams,
+}
+
+impl<'n, 'a, T: Transformation + ?Sized> Simulator<'n, 'a, T> {
+    /// Validates `params`.
+    pub fn new(
+        nav: &'n PulledBack<'a, T>,
+        robot: impl Into<RobotModel>,
+        params: SimParams,
+    ) -> Result<Self, SimError> {
+        params.validate()?;
+        Ok(Simulator {
+            nav,
+            robot: robot.into(),
+            params,
+        })
+    }
+
+    pub fn params(&self) -> &SimParams {
+        &self.params
+    }
+
+    pub fn robot(&self) -> &RobotModel {
+        &self.robot
+    }
+
+    /// One run from `start` (a position, or a [`Start`] with a velocity for the dynamic model).
+    pub fn run(&self, start: impl Into<Start>) -> Result<RunRecord, SimError> {
+        self.run_observed(start, &mut NoObserver)
+    }
+
+    /// One run, reporting progress to `observer` after every accepted step.
+    pub fn run_observed(
+        &self,
+        start: impl Into<Start>,
+        observer: &mut dyn Observer,
+    ) -> Result<RunRecord, SimError> {
+        let start = start.into();
+        match &self.robot {
+            RobotModel::Kinematic(k) => {
+                if start.velocity != C64::new(0.0, 0.0) {
+                    return Err(SimError::VelocityForKinematic {
+                        velocity: start.velocity,
+                    });
+                }
+                drive(k, self.nav, &self.params, start, observer)
+            }
+            RobotModel::Dynamic(d) => drive(d, self.nav, &self.params, start, observer),
+        }
+    }
+}
+
+/// A robot model as a first-order system y′ = f(y) with N complex components.
+trait Model<const N: usize> {
+    fn state(start: Start) -> [C64; N];
+    fn position(y: &[C64; N]) -> C64;
+    fn velocity(y: &[C64; N], f: &[C64; N]) -> C64;
+    /// f(y) and φ̃ at the position.
+    fn rhs<T: Transformation + ?Sized>(
+        &self,
+        nav: &PulledBack<'_, T>,
+        y: &[C64; N],
+    ) -> Result<([C64; N], f64), EvalError>;
+    fn lyapunov(&self, phi: f64, y: &[C64; N]) -> f64;
+    fn arrived(y: &[C64; N], goal: C64, params: &SimParams) -> bool;
+}
+
+impl Model<1> for Kinematic {
+    fn state(start: Start) -> [C64; 1] {
+        [start.position]
+    }
+    fn position(y: &[C64; 1]) -> C64 {
+        y[0]
+    }
+    fn velocity(_: &[C64; 1], f: &[C64; 1]) -> C64 {
+        f[0]
+    }
+    #[inline]
+    fn rhs<T: Transformation + ?Sized>(
+        &self,
+        nav: &PulledBack<'_, T>,
+        y: &[C64; 1],
+    ) -> Result<([C64; 1], f64), EvalError> {
+        let q = self.query(nav, y[0])?;
+        Ok(([q.u], q.phi))
+    }
+    fn lyapunov(&self, phi: f64, _: &[C64; 1]) -> f64 {
+        phi
+    }
+    fn arrived(y: &[C64; 1], goal: C64, params: &SimParams) -> bool {
+        (y[0] - goal).norm() <= params.goal_tolerance
+    }
+}
+
+impl Model<2> for Dynamic {
+    fn state(start: Start) -> [C64; 2] {
+        [start.position, start.velocity]
+    }
+    fn position(y: &[C64; 2]) -> C64 {
+        y[0]
+    }
+    fn velocity(y: &[C64; 2], _: &[C64; 2]) -> C64 {
+        y[1]
+    }
+    #[inline]
+    fn rhs<T: Transformation + ?Sized>(
+        &self,
+        nav: &PulledBack<'_, T>,
+        y: &[C64; 2],
+    ) -> Result<([C64; 2], f64), EvalError> {
+        let q = self.query(nav, y[0], y[1])?;
+        Ok(([y[1], q.u / self.mass()], q.phi))
+    }
+    fn lyapunov(&self, phi: f64, y: &[C64; 2]) -> f64 {
+        self.energy(phi, y[1])
+    }
+    fn arrived(y: &[C64; 2], goal: C64, params: &SimParams) -> bool {
+        (y[0] - goal).norm() <= params.goal_tolerance && y[1].norm() <= params.velocity_tolerance
+    }
+}
+
+/// Why a stage evaluation failed.
+enum StageFailure {
+    /// Farther from the step's start than the safe radius (displacement given).
+    TooFar(f64),
+    /// Not inside the workspace, or the map refused it.
+    Unsafe,
+    /// A non-finite state or field.
+    NotFinite(C64),
+}
+
+fn is_finite<const N: usize>(v: &[C64; N]) -> bool {
+    v.iter().all(|c| c.re.is_finite() && c.im.is_finite())
+}
+
+fn role(index: usize) -> BoundaryRole {
+    if index == 0 {
+        BoundaryRole::Outer
+    } else {
+        BoundaryRole::Obstacle(index - 1)
+    }
+}
+
+fn drive<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
+    model: &M,
+    nav: &PulledBack<'_, T>,
+    params: &SimParams,
+    start: Start,
+    observer: &mut dyn Observer,
+) -> Result<RunRecord, SimError> {
+    let map = nav.map();
+    let goal = nav.goal();
+    let x0 = start.position;
+    match map.locate(x0) {
+        Location::Inside => {}
+        location => {
+            return Err(SimError::StartNotInside {
+                start: x0,
+                location,
+            });
+        }
+    }
+    let mut y = M::state(start);
+    if !is_finite(&y) {
+        return Err(SimError::NotFinite { t: 0.0, x: x0 });
+    }
+    let mut evaluations = 1;
+    let (mut f, mut phi) = model.rhs(nav, &y).map_err(SimError::StartEval)?;
+    if !is_finite(&f) || !phi.is_finite() {
+        return Err(SimError::NotFinite { t: 0.0, x: x0 });
+    }
+    let mut clear = Vec::new();
+    map.clearances(x0, &mut clear);
+    if let Some((i, &c)) = clear.iter().enumerate().find(|(_, c)| !(**c > 0.0)) {
+        let location = if c < 0.0 {
+            Location::Outside(role(i))
+        } else {
+            Location::OnBoundary(role(i))
+        };
+        return Err(SimError::StartNotInside {
+            start: x0,
+            location,
+        });
+    }
+    let mut min_clear = clear.clone();
+    let mut clear_now = clear.iter().copied().fold(f64::INFINITY, f64::min);
+
+    let mut t = 0.0;
+    let v0 = model.lyapunov(phi, &y);
+    let mut samples = vec![Sample {
+        t,
+        x: x0,
+        v: M::velocity(&y, &f),
+        phi,
+        lyapunov: v0,
+    }];
+    let tol = Tolerance {
+        rtol: params.rtol,
+        atol: params.atol,
+    };
+    let mut h = match params.initial_step {
+        Some(h) => h,
+        None => {
+            evaluations += 1;
+            initial_step(model, nav, &y, &f, tol)
+        }
+    };
+    let (mut accepted, mut rejected, mut unsafe_steps) = (0usize, 0usize, 0usize);
+    let mut rejections_in_row = 0usize;
+    let mut stalled = false;
+
+    let stop = loop {
+        if M::arrived(&y, goal, params) {
+            break StopReason::GoalReached;
+        }
+        if stalled {
+            break StopReason::Stalled;
+        }
+        let remaining = params.t_max - t;
+        if remaining <= params.min_step {
+            break StopReason::TimeLimit;
+        }
+        if accepted + rejected + unsafe_steps >= params.max_steps {
+            break StopReason::StepLimit;
+        }
+        h = h.min(params.max_step);
+        if h < params.min_step || t + h == t {
+            return Err(SimError::StepSizeUnderflow {
+                t,
+                x: M::position(&y),
+                h,
+                rejections: rejections_in_row,
+            });
+        }
+        // Land exactly on t_max, without leaving a sliver of a last step (stretch ≤ 11 %).
+        if h > 0.9 * remaining {
+            h = remaining;
+        }
+
+        let x_n = M::position(&y);
+        let radius = params.clearance_fraction * clear_now;
+        let mut stage = |s: &[C64; N]| -> Result<([C64; N], f64), StageFailure> {
+            let x = M::position(s);
+            if !is_finite(s) {
+                return Err(StageFailure::NotFinite(x));
+            }
+            let displacement = (x - x_n).norm();
+            if displacement > radius {
+                return Err(StageFailure::TooFar(displacement));
+            }
+            if map.locate(x) != Location::Inside {
+                return Err(StageFailure::Unsafe);
+            }
+            evaluations += 1;
+            let (d, phi) = model.rhs(nav, s).map_err(|_| StageFailure::Unsafe)?;
+            if !is_finite(&d) || !phi.is_finite() {
+                return Err(StageFailure::NotFinite(x));
+            }
+            Ok((d, phi))
+        };
+        let trial = match dopri::step(&mut stage, &y, &f, h, tol) {
+            Ok(trial) => trial,
+            Err(StageFailure::NotFinite(x)) => return Err(SimError::NotFinite { t, x }),
+            Err(StageFailure::TooFar(displacement)) => {
+                unsafe_steps += 1;
+                rejections_in_row += 1;
+                // Stage displacements grow about linearly with h.
+                h *= (0.9 * radius / displacement).clamp(0.1, 0.9);
+                continue;
+            }
+            Err(StageFailure::Unsafe) => {
+                unsafe_steps += 1;
+                rejections_in_row += 1;
+                h *= 0.5;
+                continue;
+            }
+        };
+        if trial.error.is_nan() {
+            return Err(SimError::NotFinite { t, x: x_n });
+        }
+        if trial.error > 1.0 {
+            rejected += 1;
+            rejections_in_row += 1;
+            h *= (0.9 * trial.error.powf(-ERROR_EXPONENT)).max(0.2);
+            continue;
+        }
+
+        // Accept.
+        t += h;
+        y = trial.y;
+        f = trial.f;
+        phi = trial.aux;
+        let x = M::position(&y);
+        map.clearances(x, &mut clear);
+        for (i, (&c, m)) in clear.iter().zip(min_clear.iter_mut()).enumerate() {
+            if !(c > 0.0) {
+                return Err(SimError::LeftWorkspace {
+                    t,
+                    x,
+                    boundary: role(i),
+                    clearance: c,
+                });
+            }
+            *m = m.min(c);
+        }
+        clear_now = clear.iter().copied().fold(f64::INFINITY, f64::min);
+        let lyapunov = model.lyapunov(phi, &y);
+        samples.push(Sample {
+            t,
+            x,
+            v: M::velocity(&y, &f),
+            phi,
+            lyapunov,
+        });
+        accepted += 1;
+        let mut factor = if trial.error == 0.0 {
+            5.0
+        } else {
+            (0.9 * trial.error.powf(-ERROR_EXPONENT)).clamp(0.2, 5.0)
+        };
+        if rejections_in_row > 0 {
+            factor = factor.min(1.0);
+        }
+        rejections_in_row = 0;
+        h *= factor;
+
+        // Stall: V has not decreased by more than stall_rtol·V over the last `stall_window`
+        // time units or the last `stall_steps` accepted steps (the second catches a robot held
+        // at a saddle by tiny, stability-limited steps of a stiff speed-normalised field).
+        let flat = |old: f64| old - lyapunov <= params.stall_rtol * old.abs();
+        let since = samples.partition_point(|s| s.t <= t - params.stall_window);
+        let n = samples.len();
+        stalled = (x - goal).norm() > params.goal_tolerance
+            && ((since > 0 && flat(samples[since - 1].lyapunov))
+                || (n > params.stall_steps && flat(samples[n - 1 - params.stall_steps].lyapunov)));
+
+        let progress = Progress {
+            sample: samples.last().expect("just pushed"),
+            distance_to_goal: (x - goal).norm(),
+            accepted_steps: accepted,
+            rejected_steps: rejected,
+            unsafe_steps,
+            t_max: params.t_max,
+        };
+        if observer.observe(&progress) == Flow::Stop {
+            break StopReason::Cancelled;
+        }
+    };
+
+    let x = M::position(&y);
+    Ok(RunRecord {
+        start,
+        goal,
+        stop,
+        final_distance: (x - goal).norm(),
+        min_clearance: min_clear,
+        final_time: t,
+        accepted_steps: accepted,
+        rejected_steps: rejected,
+        unsafe_steps,
+        evaluations,
+        samples,
+    })
+}
+
+/// Hairer's starting-step heuristic (Solving ODEs I, §II.4): h from |y|/|f| and from an
+/// estimate of f′, using one extra evaluation (skipped if that point cannot be evaluated).
+fn initial_step<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
+    model: &M,
+    nav: &PulledBack<'_, T>,
+    y: &[C64; N],
+    f: &[C64; N],
+    tol: Tolerance,
+) -> f64 {
+    let norm = |v: &[C64; N]| {
+        let mut s = 0.0;
+        for (vi, yi) in v.iter().zip(y) {
+            s += (vi.re / (tol.atol + tol.rtol * yi.re.abs())).powi(2);
+            s += (vi.im / (tol.atol + tol.rtol * yi.im.abs())).powi(2);
+        }
+        (s / (2 * N) as f64).sqrt()
+    };
+    let (d0, d1) = (norm(y), norm(f));
+    let h0 = if d0 < 1e-5 || d1 < 1e-5 {
+        1e-6
+    } else {
+        0.01 * d0 / d1
+    };
+    let mut y1 = *y;
+    for (a, b) in y1.iter_mut().zip(f) {
+        *a += h0 * b;
+    }
+    if nav.map().locate(M::position(&y1)) != Location::Inside {
+        return h0;
+    }
+    let Ok((f1, _)) = model.rhs(nav, &y1) else {
+        return h0;
+    };
+    let mut df = f1;
+    for (a, b) in df.iter_mut().zip(f) {
+        *a -= b;
+    }
+    let d2 = norm(&df) / h0;
+    let h1 = if d1.max(d2) <= 1e-15 {
+        (h0 * 1e-3).max(1e-6)
+    } else {
+        (0.01 / d1.max(d2)).powf(ERROR_EXPONENT)
+    };
+    (100.0 * h0).min(h1)
+}
