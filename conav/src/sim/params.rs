@@ -40,7 +40,8 @@ pub struct SimParams {
     /// space (a ball of radius = clearance around a free point is free). Default 0.5; must be in
     /// (0, 1).
     pub clearance_fraction: f64,
-    /// Stalled when, away from the goal, the Lyapunov function has decreased by at most
+    /// Stalled when, away from the goal (and, for the dynamic model, with |ẋ| ≤
+    /// `velocity_tolerance`), the Lyapunov function has decreased by at most
     /// `stall_rtol` (relative) over the last `stall_window` time units. Default 10.
     pub stall_window: f64,
     /// … or over the last `stall_steps` accepted steps (a robot held at a saddle by tiny

@@ -91,6 +91,10 @@ trait Model<const N: usize> {
     ) -> Result<([C64; N], f64), EvalError>;
     fn lyapunov(&self, phi: f64, y: &[C64; N]) -> f64;
     fn arrived(y: &[C64; N], goal: C64, params: &SimParams) -> bool;
+    /// Whether a flat Lyapunov function means the robot is stuck: always for the kinematic
+    /// model (V̇ = −sK|∇φ̃|²); for the dynamic one only at rest (V̇ = −λ|ẋ|² says nothing
+    /// when λ = 0).
+    fn at_rest(y: &[C64; N], params: &SimParams) -> bool;
 }
 
 impl Model<1> for Kinematic {
@@ -118,6 +122,9 @@ impl Model<1> for Kinematic {
     fn arrived(y: &[C64; 1], goal: C64, params: &SimParams) -> bool {
         (y[0] - goal).norm() <= params.goal_tolerance
     }
+    fn at_rest(_: &[C64; 1], _: &SimParams) -> bool {
+        true
+    }
 }
 
 impl Model<2> for Dynamic {
@@ -143,7 +150,10 @@ impl Model<2> for Dynamic {
         self.energy(phi, y[1])
     }
     fn arrived(y: &[C64; 2], goal: C64, params: &SimParams) -> bool {
-        (y[0] - goal).norm() <= params.goal_tolerance && y[1].norm() <= params.velocity_tolerance
+        (y[0] - goal).norm() <= params.goal_tolerance && Self::at_rest(y, params)
+    }
+    fn at_rest(y: &[C64; 2], params: &SimParams) -> bool {
+        y[1].norm() <= params.velocity_tolerance
     }
 }
 
@@ -359,6 +369,7 @@ fn drive<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
         let since = samples.partition_point(|s| s.t <= t - params.stall_window);
         let n = samples.len();
         stalled = (x - goal).norm() > params.goal_tolerance
+            && M::at_rest(&y, params)
             && ((since > 0 && flat(samples[since - 1].lyapunov))
                 || (n > params.stall_steps && flat(samples[n - 1 - params.stall_steps].lyapunov)));
 
