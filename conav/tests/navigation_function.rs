@@ -59,7 +59,7 @@ fn gradient_matches_finite_differences() {
                     "k={k} goal={goal} q={q}: analytic {g} vs FD {num}, rel err {rel:.2e}"
                 );
             }
-            assert!(worst.is_finite(), "k={k}: worst {worst}");
+            println!("gradient k={k} goal={goal}: worst relative error {worst:.2e}");
         }
     }
 }
@@ -70,6 +70,7 @@ fn hessian_matches_finite_differences_of_gradient() {
     for k in [1, 2, 3, 6, 10] {
         let goal = C64::new(0.1, 0.4);
         let nav = NavigationFunction::new(map.sphere_world(), goal, k).unwrap();
+        let mut worst = 0.0f64;
         for q in random_free_points(&nav, 400, 0.01, 11) {
             let h = 1e-3 * nav.min_clearance(q).1.min((q - goal).norm());
             let gx = fd_gradient(&|p| nav.eval(p).grad.re, q, h);
@@ -81,6 +82,7 @@ fn hessian_matches_finite_differences_of_gradient() {
                 + (gy.re - hess.xy).powi(2)
                 + (gy.im - hess.yy).powi(2))
             .sqrt();
+            worst = worst.max(err / scale);
             assert!(
                 err <= 1e-6 * scale,
                 "k={k} q={q}: Hessian {hess:?} vs FD [[{}, {}], [{}, {}]], rel err {:.2e}",
@@ -91,6 +93,7 @@ fn hessian_matches_finite_differences_of_gradient() {
                 err / scale
             );
         }
+        println!("Hessian k={k}: worst relative error {worst:.2e}");
     }
 }
 

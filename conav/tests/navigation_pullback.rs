@@ -99,6 +99,7 @@ fn pulled_back_gradient_matches_finite_differences() {
     for (name, map, goal) in maps {
         for k in [2, 6] {
             let nav = PulledBack::new(map, goal, k).unwrap();
+            let mut worst = 0.0f64;
             for z in random_points(map, 300, 0.01, 5) {
                 let dist = (z - goal).norm();
                 if dist < 0.01 {
@@ -108,6 +109,7 @@ fn pulled_back_gradient_matches_finite_differences() {
                 let num = fd_gradient(|p| nav.value(p).unwrap(), z, h);
                 let v = nav.eval(z).unwrap();
                 let rel = (num - v.grad_z).norm() / v.grad_z.norm();
+                worst = worst.max(rel);
                 assert!(
                     rel <= 1e-6,
                     "{name} k={k} z={z}: analytic {} vs FD {num}, rel err {rel:.2e}",
@@ -125,6 +127,7 @@ fn pulled_back_gradient_matches_finite_differences() {
                     v.grad_z
                 );
             }
+            println!("{name} k={k}: worst relative gradient error {worst:.2e}");
         }
     }
 }

@@ -448,7 +448,7 @@ fn a_region_locate_forbids_is_never_entered() {
         Err(SimError::StepSizeUnderflow { x, h, .. }) => {
             let gap = (x - map.center).norm() - map.radius;
             assert!(
-                gap >= 0.0 && gap < 1e-6,
+                (0.0..1e-6).contains(&gap),
                 "stopped {gap:e} from the forbidden disk, h {h:e}"
             );
             assert_eq!(x, last);

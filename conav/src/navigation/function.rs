@@ -166,7 +166,7 @@ impl NavigationFunction {
     /// Moves the goal (a sphere-world point in the open free space).
     pub fn set_goal(&mut self, goal: C64) -> Result<(), NavigationError> {
         let (boundary, clearance) = self.min_clearance(goal);
-        if !(clearance > 0.0) {
+        if clearance.is_nan() || clearance <= 0.0 {
             return Err(NavigationError::GoalNotInFreeSpace {
                 goal,
                 boundary,
@@ -336,11 +336,13 @@ fn validate_world(world: &SphereWorld) -> Result<(), NavigationError> {
         if !(d.radius > 0.0 && d.radius.is_finite()) {
             return Err(bad(i, d, ObstacleDefect::NonPositiveRadius));
         }
-        if !(d.center.norm() + d.radius < 1.0) {
+        let reach = d.center.norm() + d.radius;
+        if reach.is_nan() || reach >= 1.0 {
             return Err(bad(i, d, ObstacleDefect::NotInsideUnitDisk));
         }
         for (j, e) in world.obstacles.iter().enumerate().take(i) {
-            if !((d.center - e.center).norm() > d.radius + e.radius) {
+            let gap = (d.center - e.center).norm() - (d.radius + e.radius);
+            if gap.is_nan() || gap <= 0.0 {
                 return Err(bad(i, d, ObstacleDefect::Overlaps(j)));
             }
         }

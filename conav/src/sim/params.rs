@@ -108,7 +108,7 @@ impl SimParams {
                 return bad("initial_step", h, "positive and finite");
             }
         }
-        if !(self.max_step > 0.0) {
+        if self.max_step.is_nan() || self.max_step <= 0.0 {
             return bad("max_step", self.max_step, "positive (∞ allowed)");
         }
         if !(pos(self.min_step) && self.min_step <= self.max_step) {

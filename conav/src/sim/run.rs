@@ -209,7 +209,11 @@ fn drive<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
     }
     let mut clear = Vec::new();
     map.clearances(x0, &mut clear);
-    if let Some((i, &c)) = clear.iter().enumerate().find(|(_, c)| !(**c > 0.0)) {
+    if let Some((i, &c)) = clear
+        .iter()
+        .enumerate()
+        .find(|(_, c)| c.is_nan() || **c <= 0.0)
+    {
         let location = if c < 0.0 {
             Location::Outside(role(i))
         } else {
@@ -238,10 +242,7 @@ fn drive<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
     };
     let mut h = match params.initial_step {
         Some(h) => h,
-        None => {
-            evaluations += 1;
-            initial_step(model, nav, &y, &f, tol)
-        }
+        None => initial_step(model, nav, &y, &f, tol, &mut evaluations),
     };
     let (mut accepted, mut rejected, mut unsafe_steps) = (0usize, 0usize, 0usize);
     let mut rejections_in_row = 0usize;
@@ -331,7 +332,7 @@ fn drive<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
         let x = M::position(&y);
         map.clearances(x, &mut clear);
         for (i, (&c, m)) in clear.iter().zip(min_clear.iter_mut()).enumerate() {
-            if !(c > 0.0) {
+            if c.is_nan() || c <= 0.0 {
                 return Err(SimError::LeftWorkspace {
                     t,
                     x,
@@ -410,6 +411,7 @@ fn initial_step<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
     y: &[C64; N],
     f: &[C64; N],
     tol: Tolerance,
+    evaluations: &mut usize,
 ) -> f64 {
     let norm = |v: &[C64; N]| {
         let mut s = 0.0;
@@ -432,6 +434,7 @@ fn initial_step<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
     if nav.map().locate(M::position(&y1)) != Location::Inside {
         return h0;
     }
+    *evaluations += 1;
     let Ok((f1, _)) = model.rhs(nav, &y1) else {
         return h0;
     };

@@ -1,0 +1,78 @@
+//! Benchmarks of the navigation/control hot path and of one kinematic run, on exact maps (the
+//! lead re-runs them with the numerically built conformal map).
+//!
+//! * `navigation_eval/M` — φ and ∇φ on a sphere world with M obstacles (no map evaluation).
+//! * `control_query/*` — one kinematic query on the exact Möbius map of the eccentric annulus
+//!   (map evaluation + φ + ∇φ + u), raw and speed-normalised.
+//! * `kinematic_run/*` — one speed-normalised run to the goal in the annulus.
+
+use conav::C64;
+use conav::control::{Kinematic, SpeedProfile};
+use conav::navigation::testing::EccentricAnnulus;
+use conav::navigation::{NavigationFunction, PulledBack};
+use conav::sim::{SimParams, Simulator};
+use conav::transform::{Disk, SphereWorld};
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+
+/// M small disks on a circle of radius 0.6.
+fn ring_world(m: usize) -> SphereWorld {
+    let radius = (0.25 * std::f64::consts::PI / m as f64).min(0.2);
+    SphereWorld {
+        obstacles: (0..m)
+            .map(|i| Disk {
+                center: C64::from_polar(0.6, std::f64::consts::TAU * i as f64 / m as f64),
+                radius,
+            })
+            .collect(),
+    }
+}
+
+fn navigation_eval(c: &mut Criterion) {
+    let mut group = c.benchmark_group("navigation_eval");
+    for m in [1usize, 4, 16] {
+        let nav = NavigationFunction::new(&ring_world(m), C64::new(0.1, 0.05), 6).unwrap();
+        let q = C64::new(-0.3, 0.25);
+        group.bench_with_input(BenchmarkId::from_parameter(m), &q, |b, &q| {
+            b.iter(|| nav.eval(black_box(q)))
+        });
+    }
+    group.finish();
+}
+
+fn control_query(c: &mut Criterion) {
+    let map = EccentricAnnulus::new(0.3, 0.4);
+    let nav = PulledBack::new(&map, C64::new(-0.5, 0.3), 6).unwrap();
+    let raw = Kinematic::new(1.0).unwrap();
+    let speed = raw.with_speed(SpeedProfile::new(0.5, 0.05).unwrap());
+    let z = C64::new(0.85, 0.01);
+    let mut group = c.benchmark_group("control_query");
+    group.bench_function("annulus_raw", |b| b.iter(|| raw.query(&nav, black_box(z))));
+    group.bench_function("annulus_speed", |b| {
+        b.iter(|| speed.query(&nav, black_box(z)))
+    });
+    group.finish();
+}
+
+fn kinematic_run(c: &mut Criterion) {
+    let map = EccentricAnnulus::new(0.3, 0.4);
+    let nav = PulledBack::new(&map, C64::new(-0.5, 0.3), 6).unwrap();
+    let robot = Kinematic::new(1.0)
+        .unwrap()
+        .with_speed(SpeedProfile::new(0.5, 0.05).unwrap());
+    let sim = Simulator::new(&nav, robot, SimParams::default()).unwrap();
+    let mut group = c.benchmark_group("kinematic_run");
+    group.bench_function("annulus_speed", |b| {
+        b.iter(|| sim.run(black_box(C64::new(0.85, 0.01))).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group! {
+    name = benches;
+    // No plots: the workspace's plotters is built with `ab_glyph` and no registered font, which
+    // makes criterion's plotting panic (FontUnavailable).
+    config = Criterion::default().without_plots();
+    targets = navigation_eval, control_query, kinematic_run
+}
+criterion_main!(benches);
