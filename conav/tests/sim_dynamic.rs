@@ -110,6 +110,7 @@ fn annulus_and_three_disk_runs_arrive_at_rest() {
             let sim = Simulator::new(&nav, robot, params).unwrap();
             for &start in &starts {
                 let r = sim.run(start).unwrap();
+                println!("{name} λ={damping}: {}", describe(&r));
                 check_arrival(map, &robot, &r, &format!("{name} λ={damping} from {start}"));
             }
         }
@@ -138,6 +139,10 @@ fn energy_is_conserved_without_damping() {
         .iter()
         .map(|s| (s.lyapunov - v0).abs())
         .fold(0.0, f64::max);
+    println!(
+        "λ = 0: energy drift {drift:.2e} of V0 {v0} over t = 50; {}",
+        describe(&r)
+    );
     assert!(
         drift <= 1e-6 * v0,
         "energy drift {drift:.2e} of V0 {v0}: {}",
@@ -180,6 +185,7 @@ fn heavy_damping_tracks_the_kinematic_path() {
             .fold(0.0, f64::max);
         deviations.push(dev);
     }
+    println!("deviation from the kinematic path for λ = K = 3, 10, 30: {deviations:?}");
     assert!(
         deviations.windows(2).all(|w| w[1] < w[0]) && deviations[2] < 0.01,
         "path deviation from the kinematic path for λ = 3, 10, 30: {deviations:?}"
