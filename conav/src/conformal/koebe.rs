@@ -496,7 +496,18 @@ fn iterate(
         build_seconds: 0.0,
     };
     let cat = |v: &[Vec<C64>]| v.iter().flatten().copied().collect::<Vec<C64>>();
-    let compact = Barycentric::new(cat(&z0), cat(&tangents), cat(&images), cat(&derivs));
+    // Trapezoidal weights η′(s_j)·2π/n_b: boundaries with different node counts need their
+    // own spacing, or the sum weights each boundary's Cauchy integral differently and is off
+    // by O(1) wherever T does not extend holomorphically into the obstacles (2.1 on a
+    // letter-C scene with 256 and 2048 nodes).
+    let weights: Vec<Vec<C64>> = tangents
+        .iter()
+        .map(|t| {
+            let h = std::f64::consts::TAU / t.len() as f64;
+            t.iter().map(|d| d * h).collect()
+        })
+        .collect();
+    let compact = Barycentric::new(cat(&z0), cat(&weights), cat(&images), cat(&derivs));
     Ok(ComposedMap {
         maps,
         compact,
