@@ -398,3 +398,19 @@ fn constructors_reject_invalid_parameters() {
         assert!(err.contains(expected), "message {err:?} lacks {expected:?}");
     }
 }
+
+#[test]
+fn point_and_deriv_matches_point_and_deriv() {
+    for shape in all_shapes() {
+        for j in 0..50 {
+            let t = j as f64 * 0.137;
+            let (p, d) = shape.point_and_deriv(t);
+            let (ep, ed) = ((p - shape.point(t)).norm(), (d - shape.deriv(t)).norm());
+            assert!(
+                ep < 1e-14 && ed < 1e-13,
+                "{} at t={t}: point {ep:e}, deriv {ed:e}",
+                shape.kind()
+            );
+        }
+    }
+}

@@ -73,19 +73,29 @@ impl BoundingBox {
 
     /// Euclidean distance from `z` to the box (0 inside).
     pub fn distance(&self, z: C64) -> f64 {
+        self.distance_sq(z).sqrt()
+    }
+
+    /// The squared distance from `z` to the box (0 inside).
+    pub fn distance_sq(&self, z: C64) -> f64 {
         let dx = (self.min.re - z.re).max(z.re - self.max.re).max(0.0);
         let dy = (self.min.im - z.im).max(z.im - self.max.im).max(0.0);
-        (dx * dx + dy * dy).sqrt()
+        dx * dx + dy * dy
     }
 
     /// Euclidean distance between two boxes (0 if they overlap).
     pub fn distance_to_box(&self, other: &Self) -> f64 {
+        self.distance_to_box_sq(other).sqrt()
+    }
+
+    /// The squared distance between two boxes (0 if they overlap).
+    pub fn distance_to_box_sq(&self, other: &Self) -> f64 {
         let dx = (self.min.re - other.max.re)
             .max(other.min.re - self.max.re)
             .max(0.0);
         let dy = (self.min.im - other.max.im)
             .max(other.min.im - self.max.im)
             .max(0.0);
-        (dx * dx + dy * dy).sqrt()
+        dx * dx + dy * dy
     }
 }

@@ -34,6 +34,14 @@ impl Circle {
     }
 }
 
+impl Circle {
+    /// (γ(t), γ′(t)).
+    pub fn point_and_deriv(&self, t: f64) -> (C64, C64) {
+        let e = self.radius * C64::cis(t);
+        (self.center + e, C64::i() * e)
+    }
+}
+
 impl Curve for Circle {
     fn point(&self, t: f64) -> C64 {
         self.center + self.radius * C64::cis(t)

@@ -48,6 +48,18 @@ impl Ellipse {
     }
 }
 
+impl Ellipse {
+    /// (γ(t), γ′(t)).
+    pub fn point_and_deriv(&self, t: f64) -> (C64, C64) {
+        let [a, b] = self.semi_axes;
+        let (s, c) = t.sin_cos();
+        (
+            self.center + self.rotation * C64::new(a * c, b * s),
+            self.rotation * C64::new(-a * s, b * c),
+        )
+    }
+}
+
 impl Curve for Ellipse {
     fn point(&self, t: f64) -> C64 {
         let [a, b] = self.semi_axes;

@@ -117,8 +117,8 @@ pub enum GeometryError {
     )]
     CrossesOuter { obstacle: BoundaryName, point: C64 },
     #[error(
-        "{obstacle} lies outside the outer boundary {outer} (its point ({x:.6}, {y:.6}) is \
-         outside); obstacles must lie strictly inside the workspace",
+        "{obstacle} lies outside {outer}: its point ({x:.6}, {y:.6}) is beyond it; obstacles \
+         must lie strictly inside the workspace",
         x = .point.re, y = .point.im
     )]
     OutsideOuter {

@@ -79,6 +79,16 @@ impl Fourier {
     }
 }
 
+impl Fourier {
+    /// (γ(t), γ′(t)).
+    pub fn point_and_deriv(&self, t: f64) -> (C64, C64) {
+        self.terms.iter().fold(Default::default(), |(p, d), term| {
+            let e = term.c * C64::cis(f64::from(term.k) * t);
+            (p + e, d + C64::new(0.0, f64::from(term.k)) * e)
+        })
+    }
+}
+
 impl Curve for Fourier {
     fn point(&self, t: f64) -> C64 {
         self.eval(t, 0)

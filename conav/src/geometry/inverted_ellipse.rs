@@ -70,6 +70,15 @@ impl InvertedEllipse {
     }
 }
 
+impl InvertedEllipse {
+    /// (γ(t), γ′(t)).
+    pub fn point_and_deriv(&self, t: f64) -> (C64, C64) {
+        let (d, dd) = self.denominator(t);
+        let w = self.scale() / d;
+        (self.center + w, -w * dd / d)
+    }
+}
+
 impl Curve for InvertedEllipse {
     fn point(&self, t: f64) -> C64 {
         let (d, _) = self.denominator(t);

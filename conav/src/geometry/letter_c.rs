@@ -118,7 +118,7 @@ impl LetterC {
         let e1 = C64::new(-self.ell * sin, self.delta * cos);
         let (e2, e3) = (-e, -e1);
         // s = |e′| and its derivatives; u = e′/s the unit tangent.
-        let s = e1.norm();
+        let s = e1.norm_sqr().sqrt();
         let s1 = (e1.conj() * e2).re / s;
         let s2 = (e2.norm_sqr() + (e1.conj() * e3).re - s1 * s1) / s;
         let u = e1 / s;
@@ -128,6 +128,19 @@ impl LetterC {
         // The outward normal of a counter-clockwise curve is −i·u.
         let normal = C64::new(0.0, -self.offset);
         [e + normal * u, e1 + normal * u1, e2 + normal * u2]
+    }
+}
+
+impl LetterC {
+    /// (γ(t), γ′(t)).
+    pub fn point_and_deriv(&self, t: f64) -> (C64, C64) {
+        let [p, p1, _] = self.straight(t);
+        let r = self.radius;
+        let bend = self.rotation * C64::cis(PI - p.re / r);
+        (
+            self.center + (r + p.im) * bend,
+            bend * C64::new(p1.im, -(r + p.im) * p1.re / r),
+        )
     }
 }
 

@@ -6,8 +6,8 @@
 //! global nearest point, not a local one. Newton minimises |γ(t) − z|² on the segment's
 //! parameter interval: f(t) = Re(conj(γ − z)·γ′) = 0, f′ = |γ′|² + Re(conj(γ − z)·γ″).
 
-use super::Curve;
-use super::polyline::{Polyline, point_segment, segment_segment};
+use super::polyline::{Polyline, abs, point_segment_sq, segment_segment_sq};
+use super::{BoundingBox, Curve};
 use crate::C64;
 use std::f64::consts::TAU;
 
@@ -31,7 +31,8 @@ pub(crate) fn nearest<C: Curve + ?Sized>(curve: &C, poly: &Polyline, z: C64) -> 
     let (j0, _, lambda0) = poly.nearby_segment(z);
     let mut best = refine(curve, poly, j0, lambda0, z);
     for chunk in &poly.chunks {
-        if chunk.bbox.distance(z) - chunk.sag >= best.distance {
+        // Skip when dist(z, box) − sag ≥ best, compared squared.
+        if chunk.bbox.distance_sq(z) >= (best.distance + chunk.sag).powi(2) {
             continue;
         }
         for j in chunk.first..chunk.end {
@@ -39,8 +40,8 @@ pub(crate) fn nearest<C: Curve + ?Sized>(curve: &C, poly: &Polyline, z: C64) -> 
                 continue;
             }
             let (a, b) = poly.segment(j);
-            let (d, lambda) = point_segment(z, a, b);
-            if d - poly.sag[j] < best.distance {
+            let (d2, lambda) = point_segment_sq(z, a, b);
+            if d2 < (best.distance + poly.sag[j]).powi(2) {
                 let foot = refine(curve, poly, j, lambda, z);
                 if foot.distance < best.distance {
                     best = foot;
@@ -76,12 +77,12 @@ fn refine<C: Curve + ?Sized>(curve: &C, poly: &Polyline, j: usize, lambda: f64, 
     let inner = Foot {
         t,
         point,
-        distance: (point - z).norm(),
+        distance: abs(point - z),
     };
     let ends = [(t0, poly.p[j]), (t1, poly.p[j + 1])].map(|(t, point)| Foot {
         t,
         point,
-        distance: (point - z).norm(),
+        distance: abs(point - z),
     });
     [inner, ends[0], ends[1]]
         .into_iter()
@@ -101,42 +102,63 @@ pub(crate) fn closest_pair<A: Curve + ?Sized, B: Curve + ?Sized>(
     threshold: f64,
 ) -> Option<CurvePair> {
     let (pa, pb) = (first.1, second.1);
-    if pa.bbox.distance_to_box(&pb.bbox) >= threshold {
+    let mut bound2 = threshold * threshold;
+    if pa.bbox.distance_to_box_sq(&pb.bbox) >= bound2 {
         return None;
     }
-    let mut best: Option<(f64, usize, f64, usize, f64)> = None;
-    let mut bound = threshold;
+    // An upper bound from the chunks' first vertices (points of both curves) tightens the
+    // pruning before any segment pair is examined.
     for ca in &pa.chunks {
-        if ca.bbox.distance_to_box(&pb.bbox) >= bound {
+        for cb in &pb.chunks {
+            bound2 = bound2.min((pa.p[ca.first] - pb.p[cb.first]).norm_sqr());
+        }
+    }
+    // Chunk pairs that may hold a closer pair, nearest boxes first.
+    let mut candidates: Vec<(f64, usize, usize)> = Vec::new();
+    for (ia, ca) in pa.chunks.iter().enumerate() {
+        if ca.bbox.distance_to_box_sq(&pb.bbox) > bound2 {
             continue;
         }
-        for cb in &pb.chunks {
-            if ca.bbox.distance_to_box(&cb.bbox) >= bound {
-                continue;
-            }
-            for i in ca.first..ca.end {
-                let (a0, a1) = pa.segment(i);
-                for j in cb.first..cb.end {
-                    let (b0, b1) = pb.segment(j);
-                    let (d, lambda, mu) = segment_segment(a0, a1, b0, b1);
-                    if d < bound {
-                        bound = d;
-                        best = Some((d, i, lambda, j, mu));
-                    }
-                }
-            }
-            if bound == 0.0 {
-                break;
+        for (ib, cb) in pb.chunks.iter().enumerate() {
+            let d2 = ca.bbox.distance_to_box_sq(&cb.bbox);
+            if d2 <= bound2 {
+                candidates.push((d2, ia, ib));
             }
         }
-        if bound == 0.0 {
+    }
+    candidates.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
+    let mut best: Option<(f64, usize, f64, usize, f64)> = None;
+    for (d2, ia, ib) in candidates {
+        if d2 > bound2 || (best.is_some() && d2 >= bound2) {
+            break;
+        }
+        let (ca, cb) = (&pa.chunks[ia], &pb.chunks[ib]);
+        for i in ca.first..ca.end {
+            let (a0, a1) = pa.segment(i);
+            let segment_box = BoundingBox::point(a0).including(a1);
+            if segment_box.distance_to_box_sq(&cb.bbox) > bound2 {
+                continue;
+            }
+            for j in cb.first..cb.end {
+                let (b0, b1) = pb.segment(j);
+                let (d2, lambda, mu) = segment_segment_sq(a0, a1, b0, b1);
+                if d2 <= bound2 && best.is_none_or(|b| d2 < b.0) {
+                    bound2 = d2;
+                    best = Some((d2, i, lambda, j, mu));
+                }
+            }
+        }
+        if bound2 == 0.0 {
             break;
         }
     }
-    let (d, i, lambda, j, mu) = best?;
+    let (d2, i, lambda, j, mu) = best?;
+    if d2 >= threshold * threshold {
+        return None;
+    }
     let s = pa.t[i] + lambda * (pa.t[i + 1] - pa.t[i]);
     let t = pb.t[j] + mu * (pb.t[j + 1] - pb.t[j]);
-    if d == 0.0 {
+    if d2 == 0.0 {
         // Crossing polylines: report the crossing, the curves cross nearby.
         let x = pa.p[i] + lambda * (pa.p[i + 1] - pa.p[i]);
         return Some(CurvePair {
@@ -161,7 +183,7 @@ fn refine_pair<A: Curve + ?Sized, B: Curve + ?Sized>(a: &A, b: &B, s: f64, t: f6
     let pair = |s: f64, t: f64| {
         let points = [a.point(s), b.point(t)];
         CurvePair {
-            distance: (points[0] - points[1]).norm(),
+            distance: abs(points[0] - points[1]),
             params: [s.rem_euclid(TAU), t.rem_euclid(TAU)],
             points,
         }

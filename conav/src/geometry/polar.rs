@@ -119,6 +119,15 @@ impl Polar {
     }
 }
 
+impl Polar {
+    /// (γ(t), γ′(t)).
+    pub fn point_and_deriv(&self, t: f64) -> (C64, C64) {
+        let [r, dr, _] = self.radius_derivs(t);
+        let e = C64::cis(t);
+        (self.center + r * e, C64::new(dr, r) * e)
+    }
+}
+
 impl Curve for Polar {
     fn point(&self, t: f64) -> C64 {
         self.center + self.radius_derivs(t)[0] * C64::cis(t)

@@ -2,12 +2,14 @@
 //! the curve strays from each chord and bounding boxes of chunks of segments, so that distance,
 //! winding and intersection queries can skip most of it.
 //!
-//! The sag bound of segment j is 1.5·|γ(t_j + h/2) − (p_j + p_{j+1})/2| (plus rounding): for
-//! segments this short the arc is a near-parabola whose largest deviation from the chord is at
-//! its parametric middle. Every point of the arc lies within the sag bound of the chord, so
-//! `dist(z, chord) − sag` is a lower bound for the distance from z to that arc.
+//! The sag bound of segment j (how far its arc strays from the chord c = p_{j+1} − p_j) is
+//! 1.5 × ¼ × max over both ends of |c × γ′|/|γ′| (= ¼|c|·sin of the tangent–chord angle), plus
+//! rounding. For a resolved arc this is exact for a parabola (κ|c|²/8) and 2.6× the deviation
+//! of a cubic with an inflection; the factor 1.5 covers the variation of curvature. Every point
+//! of the arc then lies within the sag bound of the chord, so `dist(z, chord) − sag` is a lower
+//! bound for the distance from z to that arc.
 
-use super::{BoundingBox, Curve};
+use super::BoundingBox;
 use crate::C64;
 use std::f64::consts::TAU;
 
@@ -39,7 +41,7 @@ pub(crate) struct Polyline {
     pub max_segment: f64,
 }
 
-/// The raw samples of a curve: parameters, points, first derivatives and chord-midpoint sags.
+/// The raw samples of a curve: parameters, points, first derivatives and sag bounds.
 pub(crate) struct Samples {
     pub t: Vec<f64>,
     pub p: Vec<C64>,
@@ -48,25 +50,26 @@ pub(crate) struct Samples {
 }
 
 impl Samples {
-    /// Samples `curve` at n equispaced parameters (and the n midpoints, for the sags).
-    pub fn of_curve(curve: &dyn Curve, n: usize) -> Self {
+    /// Samples a curve, given as t ↦ (γ(t), γ′(t)), at n equispaced parameters.
+    pub fn of_fn(n: usize, eval: impl Fn(f64) -> (C64, C64)) -> Self {
         assert!(n >= 4, "a polyline needs at least 4 points, got {n}");
         let h = TAU / n as f64;
         let t: Vec<f64> = (0..=n)
             .map(|j| if j == n { TAU } else { j as f64 * h })
             .collect();
-        let mut p: Vec<C64> = t[..n].iter().map(|&t| curve.point(t)).collect();
+        let (mut p, mut d): (Vec<C64>, Vec<C64>) = t[..n].iter().map(|&t| eval(t)).unzip();
         p.push(p[0]);
-        let d = t[..n].iter().map(|&t| curve.deriv(t)).collect();
+        d.push(d[0]);
         let sag = (0..n)
             .map(|j| {
-                let mid = curve.point(t[j] + 0.5 * h);
-                let chord_mid = 0.5 * (p[j] + p[j + 1]);
+                let chord = p[j + 1] - p[j];
+                let off = |d: C64| cross(chord, d).abs() / abs(d);
                 // Rounding: a few ulps of the coordinates.
-                let rounding = 8.0 * f64::EPSILON * (mid.re.abs() + mid.im.abs());
-                1.5 * (mid - chord_mid).norm() + rounding
+                let rounding = 8.0 * f64::EPSILON * (p[j].re.abs() + p[j].im.abs());
+                0.375 * off(d[j]).max(off(d[j + 1])) + rounding
             })
             .collect();
+        d.pop();
         Self { t, p, d, sag }
     }
 
@@ -113,10 +116,7 @@ impl Polyline {
             .map(|c| c.bbox)
             .reduce(BoundingBox::union)
             .expect("polyline without chunks");
-        let max_segment = p
-            .windows(2)
-            .map(|w| (w[1] - w[0]).norm())
-            .fold(0.0, f64::max);
+        let max_segment = p.windows(2).map(|w| abs(w[1] - w[0])).fold(0.0, f64::max);
         Self {
             t,
             p,
@@ -161,37 +161,40 @@ impl Polyline {
     }
 
     /// The segment nearest to `z` within the chunk whose box is nearest (a cheap first
-    /// candidate): (segment, distance, position along the chord in [0, 1]).
+    /// candidate): (segment, squared distance, position along the chord in [0, 1]).
     pub fn nearby_segment(&self, z: C64) -> (usize, f64, f64) {
-        let chunk = self
-            .chunks
-            .iter()
-            .min_by(|a, b| a.bbox.distance(z).total_cmp(&b.bbox.distance(z)))
-            .expect("polyline without chunks");
+        let mut chunk = &self.chunks[0];
+        let mut chunk_d2 = f64::INFINITY;
+        for c in &self.chunks {
+            let d2 = c.bbox.distance_sq(z);
+            if d2 < chunk_d2 {
+                (chunk, chunk_d2) = (c, d2);
+            }
+        }
         let mut best = (chunk.first, f64::INFINITY, 0.0);
         for j in chunk.first..chunk.end {
             let (a, b) = self.segment(j);
-            let (d, lambda) = point_segment(z, a, b);
-            if d < best.1 {
-                best = (j, d, lambda);
+            let (d2, lambda) = point_segment_sq(z, a, b);
+            if d2 < best.1 {
+                best = (j, d2, lambda);
             }
         }
         best
     }
 
-    /// The distance from `z` to the polyline, within the chunk-pruned search (no refinement).
+    /// The distance from `z` to the polyline (chunk-pruned exhaustive search, no refinement).
     pub fn distance(&self, z: C64) -> f64 {
-        let (_, mut best, _) = self.nearby_segment(z);
+        let (_, mut best2, _) = self.nearby_segment(z);
         for chunk in &self.chunks {
-            if chunk.bbox.distance(z) >= best {
+            if chunk.bbox.distance_sq(z) >= best2 {
                 continue;
             }
             for j in chunk.first..chunk.end {
                 let (a, b) = self.segment(j);
-                best = best.min(point_segment(z, a, b).0);
+                best2 = best2.min(point_segment_sq(z, a, b).0);
             }
         }
-        best
+        best2.sqrt()
     }
 }
 
@@ -200,9 +203,15 @@ pub(crate) fn cross(a: C64, b: C64) -> f64 {
     a.re * b.im - a.im * b.re
 }
 
-/// Distance from `z` to the segment [a, b] and the position λ ∈ [0, 1] of the nearest point
-/// a + λ(b − a).
-pub(crate) fn point_segment(z: C64, a: C64, b: C64) -> (f64, f64) {
+/// |z| without the overflow protection of `hypot` (several times faster; coordinates here are
+/// validated finite and moderate).
+pub(crate) fn abs(z: C64) -> f64 {
+    z.norm_sqr().sqrt()
+}
+
+/// The squared distance from `z` to the segment [a, b] and the position λ ∈ [0, 1] of the
+/// nearest point a + λ(b − a).
+pub(crate) fn point_segment_sq(z: C64, a: C64, b: C64) -> (f64, f64) {
     let ab = b - a;
     let len2 = ab.norm_sqr();
     let lambda = if len2 > 0.0 {
@@ -210,7 +219,7 @@ pub(crate) fn point_segment(z: C64, a: C64, b: C64) -> (f64, f64) {
     } else {
         0.0
     };
-    ((z - (a + lambda * ab)).norm(), lambda)
+    ((z - (a + lambda * ab)).norm_sqr(), lambda)
 }
 
 /// A common point of the closed segments [a, b] and [c, d], if any (for collinear overlaps,
@@ -225,23 +234,28 @@ pub(crate) fn segments_intersection(a: C64, b: C64, c: C64, d: C64) -> Option<C6
         return Some(a + (b - a) * (d3 / (d3 - d4)));
     }
     // Touching or collinear cases: an end point lying on the other segment.
-    let on = |p: C64, q: C64, r: C64, orient: f64| orient == 0.0 && point_segment(r, p, q).0 == 0.0;
+    let on =
+        |p: C64, q: C64, r: C64, orient: f64| orient == 0.0 && point_segment_sq(r, p, q).0 == 0.0;
     [(a, b, c, d1), (a, b, d, d2), (c, d, a, d3), (c, d, b, d4)]
         .into_iter()
         .find(|&(p, q, r, o)| on(p, q, r, o))
         .map(|(_, _, r, _)| r)
 }
 
-/// Distance between segments [a, b] and [c, d] with the nearest points
+/// The squared distance between segments [a, b] and [c, d] with the nearest points
 /// (as positions λ, μ ∈ [0, 1] along each).
-pub(crate) fn segment_segment(a: C64, b: C64, c: C64, d: C64) -> (f64, f64, f64) {
+pub(crate) fn segment_segment_sq(a: C64, b: C64, c: C64, d: C64) -> (f64, f64, f64) {
     if let Some(x) = segments_intersection(a, b, c, d) {
-        return (0.0, point_segment(x, a, b).1, point_segment(x, c, d).1);
+        return (
+            0.0,
+            point_segment_sq(x, a, b).1,
+            point_segment_sq(x, c, d).1,
+        );
     }
-    let (d_c, l_c) = point_segment(c, a, b);
-    let (d_d, l_d) = point_segment(d, a, b);
-    let (d_a, m_a) = point_segment(a, c, d);
-    let (d_b, m_b) = point_segment(b, c, d);
+    let (d_c, l_c) = point_segment_sq(c, a, b);
+    let (d_d, l_d) = point_segment_sq(d, a, b);
+    let (d_a, m_a) = point_segment_sq(a, c, d);
+    let (d_b, m_b) = point_segment_sq(b, c, d);
     [
         (d_c, l_c, 0.0),
         (d_d, l_d, 1.0),

@@ -56,7 +56,7 @@ impl Region {
             .collect();
         let samples: Vec<Samples> = shapes
             .iter()
-            .map(|s| Samples::of_curve(s, s.sample_count()))
+            .map(|s| Samples::of_fn(s.sample_count(), |t| s.point_and_deriv(t)))
             .collect();
         for (name, samples) in names.iter().zip(&samples) {
             validate::check_regular(*name, samples)?;
@@ -165,58 +165,57 @@ impl Region {
         nearest(&self.curves[i], &self.polylines[i], z)
     }
 
-    /// For each boundary (outer first), the closest approach to any other boundary. Costs a
-    /// few milliseconds for tens of obstacles; a conformal solver can use it to choose node
-    /// counts (node spacing should stay below the gap).
+    /// For each boundary (outer first), the closest approach to any other boundary (empty for
+    /// a region without obstacles). Costs a few milliseconds for tens of obstacles; a conformal
+    /// solver can use it to choose node counts (node spacing should stay below the gap).
     pub fn gaps(&self) -> Vec<Gap> {
         let n = self.curves.len();
         let mut gaps: Vec<Option<Gap>> = vec![None; n];
         let bound = |g: &Option<Gap>| g.map_or(f64::INFINITY, |g| g.distance);
-        for i in 0..n {
-            for j in i + 1..n {
-                let threshold = bound(&gaps[i]).max(bound(&gaps[j]));
-                let (a, b) = (&self.curves[i], &self.curves[j]);
-                let (pa, pb) = (&self.polylines[i], &self.polylines[j]);
-                let slack = pa.max_sag() + pb.max_sag();
-                let Some(pair) = closest_pair((a, pa), (b, pb), threshold + slack) else {
-                    continue;
-                };
-                let (ri, rj) = (role_of(i), role_of(j));
-                if pair.distance < bound(&gaps[i]) {
-                    gaps[i] = Some(Gap {
-                        between: [ri, rj],
-                        distance: pair.distance,
-                        points: pair.points,
-                    });
-                }
-                if pair.distance < bound(&gaps[j]) {
-                    gaps[j] = Some(Gap {
-                        between: [rj, ri],
-                        distance: pair.distance,
-                        points: [pair.points[1], pair.points[0]],
-                    });
-                }
+        // Nearest boxes first, so that the bounds prune the far pairs.
+        let mut pairs: Vec<(f64, usize, usize)> = (0..n)
+            .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+            .map(|(i, j)| {
+                let d = self.polylines[i]
+                    .bbox
+                    .distance_to_box(&self.polylines[j].bbox);
+                (d, i, j)
+            })
+            .collect();
+        pairs.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        for (_, i, j) in pairs {
+            let threshold = bound(&gaps[i]).max(bound(&gaps[j]));
+            let (a, b) = (&self.curves[i], &self.curves[j]);
+            let (pa, pb) = (&self.polylines[i], &self.polylines[j]);
+            let slack = pa.max_sag() + pb.max_sag();
+            let Some(pair) = closest_pair((a, pa), (b, pb), threshold + slack) else {
+                continue;
+            };
+            let (ri, rj) = (role_of(i), role_of(j));
+            if pair.distance < bound(&gaps[i]) {
+                gaps[i] = Some(Gap {
+                    between: [ri, rj],
+                    distance: pair.distance,
+                    points: pair.points,
+                });
+            }
+            if pair.distance < bound(&gaps[j]) {
+                gaps[j] = Some(Gap {
+                    between: [rj, ri],
+                    distance: pair.distance,
+                    points: [pair.points[1], pair.points[0]],
+                });
             }
         }
-        gaps.into_iter()
-            .enumerate()
-            .map(|(i, g)| {
-                // A region without obstacles: the outer boundary has no neighbour.
-                g.unwrap_or(Gap {
-                    between: [role_of(i), role_of(i)],
-                    distance: f64::INFINITY,
-                    points: [C64::new(f64::NAN, f64::NAN); 2],
-                })
-            })
-            .collect()
+        // Every boundary has a neighbour once there is an obstacle.
+        gaps.into_iter().flatten().collect()
     }
 
-    /// The smallest of [`Self::gaps`] (distance ∞ for a region without obstacles).
-    pub fn min_gap(&self) -> Gap {
+    /// The smallest of [`Self::gaps`]; `None` for a region without obstacles.
+    pub fn min_gap(&self) -> Option<Gap> {
         self.gaps()
             .into_iter()
             .min_by(|a, b| a.distance.total_cmp(&b.distance))
-            .expect("a region has an outer boundary")
     }
 
     pub(crate) fn index(&self, role: BoundaryRole) -> usize {

@@ -36,8 +36,8 @@ impl Shape {
 
     /// The number of equispaced parameter samples that resolve the shape as a polyline (a power
     /// of two, at least [`MIN_SAMPLES`]): 32 per wave of the highest frequency of Fourier and
-    /// polar curves, 64 per half-width along the centre line of a letter C, more for elongated
-    /// inverted ellipses (whose parametric speed varies like (a/b)³).
+    /// polar curves, 64 per half-width along the centre line of a letter C, more for inverted
+    /// ellipses with a/b > 4 (whose parametric speed varies like (a/b)³).
     pub fn sample_count(&self) -> usize {
         let wanted = match self {
             Shape::Circle(_) | Shape::Ellipse(_) => 0.0,
@@ -45,7 +45,7 @@ impl Shape {
             Shape::Fourier(f) => 32.0 * f64::from(f.max_frequency()),
             Shape::InvertedEllipse(e) => {
                 let [a, b] = e.semi_axes();
-                MIN_SAMPLES as f64 * (a / b).max(b / a)
+                MIN_SAMPLES as f64 * (a / b).max(b / a) / 4.0
             }
             Shape::LetterC(c) => 64.0 * std::f64::consts::TAU * c.radius() / c.half_width(),
         };
@@ -77,6 +77,13 @@ impl Curve for Shape {
     }
     fn deriv2(&self, t: f64) -> C64 {
         dispatch!(self, c => c.deriv2(t))
+    }
+}
+
+impl Shape {
+    /// (γ(t), γ′(t)) together, sharing the trigonometry (for sampling).
+    pub fn point_and_deriv(&self, t: f64) -> (C64, C64) {
+        dispatch!(self, c => c.point_and_deriv(t))
     }
 }
 

@@ -34,9 +34,10 @@ pub(crate) fn check_regular(name: BoundaryName, samples: &Samples) -> Result<(),
             });
         }
     }
-    let mean_speed = samples.d.iter().map(|d| d.norm()).sum::<f64>() / n as f64;
+    let speed = |j: usize| samples.d[j].norm_sqr().sqrt();
+    let mean_speed = (0..n).map(speed).sum::<f64>() / n as f64;
     for j in 0..n {
-        let speed = samples.d[j].norm();
+        let speed = speed(j);
         if speed <= DEGENERATE_SPEED_RELATIVE * mean_speed {
             return Err(GeometryError::DegenerateDerivative {
                 boundary: name,
