@@ -84,20 +84,41 @@ fn hard_shapes() -> Region {
     let outer = Polar::new(
         c(0.0, 0.0),
         &[
-            RadiusTerm { k: 0, a: 1.5, b: 0.0 },
-            RadiusTerm { k: 3, a: 0.1, b: 0.05 },
+            RadiusTerm {
+                k: 0,
+                a: 1.5,
+                b: 0.0,
+            },
+            RadiusTerm {
+                k: 3,
+                a: 0.1,
+                b: 0.05,
+            },
         ],
     )
     .unwrap();
     let wobbly = Fourier::new(&[
-        FourierTerm { k: 0, c: c(0.0, -0.8) },
-        FourierTerm { k: -1, c: c(0.2, 0.0) },
-        FourierTerm { k: 4, c: c(0.02, 0.01) },
+        FourierTerm {
+            k: 0,
+            c: c(0.0, -0.8),
+        },
+        FourierTerm {
+            k: -1,
+            c: c(0.2, 0.0),
+        },
+        FourierTerm {
+            k: 4,
+            c: c(0.02, 0.01),
+        },
     ])
     .unwrap();
     let obstacles = vec![
-        LetterC::new(c(-0.5, 0.2), 0.3, 0.03, 0.4, 0.5).unwrap().into(),
-        InvertedEllipse::new(c(0.6, 0.3), [0.5, 0.1], -0.4).unwrap().into(),
+        LetterC::new(c(-0.5, 0.2), 0.3, 0.03, 0.4, 0.5)
+            .unwrap()
+            .into(),
+        InvertedEllipse::new(c(0.6, 0.3), [0.5, 0.1], -0.4)
+            .unwrap()
+            .into(),
         wobbly.into(),
     ];
     Region::new(outer.into(), obstacles).unwrap()
@@ -478,14 +499,25 @@ fn check_distances_brute_force(region: &Region) {
     let n = 200_000;
     for role in region.roles() {
         let curve = region.boundary(role);
-        let dense: Vec<C64> = (0..n).map(|j| curve.point(j as f64 * TAU / n as f64)).collect();
-        let spacing = dense.windows(2).map(|w| (w[1] - w[0]).norm()).fold(0.0, f64::max);
+        let dense: Vec<C64> = (0..n)
+            .map(|j| curve.point(j as f64 * TAU / n as f64))
+            .collect();
+        let spacing = dense
+            .windows(2)
+            .map(|w| (w[1] - w[0]).norm())
+            .fold(0.0, f64::max);
         let bbox = region.boundary_box(role).expanded(0.2);
         for k in 0..60 {
             // A deterministic scatter over the box (golden-ratio sequence).
-            let (u, v) = ((k as f64 * 0.618_034) % 1.0, (k as f64 * 0.754_878 + 0.1) % 1.0);
+            let (u, v) = (
+                (k as f64 * 0.618_034) % 1.0,
+                (k as f64 * 0.754_878 + 0.1) % 1.0,
+            );
             let z = bbox.min + C64::new(u * bbox.size().re, v * bbox.size().im);
-            let brute = dense.iter().map(|p| (p - z).norm()).fold(f64::INFINITY, f64::min);
+            let brute = dense
+                .iter()
+                .map(|p| (p - z).norm())
+                .fold(f64::INFINITY, f64::min);
             let got = region.distance(role, z);
             // The dense samples miss the nearest point by at most s = spacing/2 along the curve,
             // which costs about s²(1/d + κ)/2 in distance (κ ≤ 100 for these shapes).
@@ -503,6 +535,13 @@ fn a_region_without_obstacles() {
     let region = Region::new(circle(1.0, 2.0, 0.5), vec![]).unwrap();
     assert!(region.gaps().is_empty() && region.min_gap().is_none());
     let z = region.default_center();
-    assert!((z - c(1.0, 2.0)).norm() < 1e-6, "default centre of a disk at {z}");
-    assert!((region.diameter() - 2.0_f64.sqrt()).abs() < 1e-6, "diameter {}", region.diameter());
+    assert!(
+        (z - c(1.0, 2.0)).norm() < 1e-6,
+        "default centre of a disk at {z}"
+    );
+    assert!(
+        (region.diameter() - 2.0_f64.sqrt()).abs() < 1e-6,
+        "diameter {}",
+        region.diameter()
+    );
 }

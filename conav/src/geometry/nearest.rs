@@ -62,7 +62,7 @@ fn refine<C: Curve + ?Sized>(curve: &C, poly: &Polyline, j: usize, lambda: f64, 
         let d1 = curve.deriv(t);
         let f = (g.conj() * d1).re;
         let fp = d1.norm_sqr() + (g.conj() * curve.deriv2(t)).re;
-        if !(fp > 0.0) {
+        if fp.is_nan() || fp <= 0.0 {
             // Not locally convex (z near a centre of curvature): the end points decide.
             break;
         }
@@ -206,7 +206,7 @@ fn refine_pair<A: Curve + ?Sized, B: Curve + ?Sized>(a: &A, b: &B, s: f64, t: f6
         let ds = -(htt * gs - hst * gt) / det;
         let dt = -(hss * gt - hst * gs) / det;
         let next = pair(s + ds, t + dt);
-        if !(next.distance < best.distance) {
+        if next.distance.is_nan() || next.distance >= best.distance {
             break;
         }
         best = next;

@@ -19,9 +19,10 @@ pub(crate) fn check_regular(name: BoundaryName, samples: &Samples) -> Result<(),
     let n = samples.len();
     for j in 0..n {
         let (p, d) = (samples.p[j], samples.d[j]);
-        if !(p.re.is_finite() && p.im.is_finite() && d.re.is_finite() && d.im.is_finite())
-            || !samples.sag[j].is_finite()
-        {
+        let finite = [p.re, p.im, d.re, d.im, samples.sag[j]]
+            .iter()
+            .all(|v| v.is_finite());
+        if !finite {
             let point = if p.re.is_finite() && p.im.is_finite() {
                 d
             } else {
