@@ -1,1 +1,59 @@
-//! (under construction)
+//! Scene files (TOML) parsed into validated library types: the only place that reads external
+//! configuration.
+//!
+//! * [`spec`] (private) — the TOML schema as serde structs with unknown keys denied.
+//! * [`shapes`] (private) — shape tables → [`crate::geometry::Shape`].
+//! * [`model`] — [`Scene`] and its parts, [`Scene::load`] and [`Scene::from_toml_str`].
+//! * [`error`] — [`SceneError`], naming the file, the field and the problem.
+//!
+//! The format, with defaults (angles in radians, points as `[x, y]`):
+//!
+//! ```toml
+//! [workspace]
+//! boundary = { shape = "ellipse", center = [0, 0], semi_axes = [1.6, 1.3], angle = 0.0 }
+//! center = [0.0, 0.0]   # optional map centre z_c (default: Region::default_center)
+//! tolerance = 1e-13     # optional stopping tolerance of the map iteration
+//! nodes = 512           # optional expert override: nodes per boundary, power of two, 16..=65536
+//!
+//! [[obstacles]]         # any number
+//! shape = "letter_c"    # circle | ellipse | polar | fourier | inverted_ellipse | letter_c
+//! center = [-0.4, -0.5]
+//! radius = 0.25
+//! half_width = 0.07
+//! opening = 1.4
+//! angle = 0.0           # optional, default 0
+//!
+//! [navigation]          # optional
+//! goal = [0.0, 0.0]
+//! k = 6                 # default 6, ≥ 1
+//!
+//! [[robots]]            # optional, any number
+//! model = "kinematic"   # or "dynamic" (required)
+//! start = [1.0, 0.6]
+//! gain = 1.0            # K, default 1
+//! mass = 1.0            # m, dynamic only, default 1
+//! damping = 3.2         # λ ≥ 0, dynamic only, default 1
+//! speed = 0.5           # kinematic only, optional: speed-normalised law at this speed
+//!
+//! [simulation]          # optional
+//! t_max = 200.0         # default 200
+//! goal_tolerance = 1e-6 # default 1e-6
+//! ```
+//!
+//! Shape tables: `circle {center, radius}`, `ellipse {center, semi_axes, angle?}`,
+//! `polar {center, radius = [[k, a_k, b_k], …]}` (r(t) = a₀ + Σ a_k cos kt + b_k sin kt, the
+//! k = 0 row gives a₀), `fourier {coefficients = [[k, re, im], …]}` (γ = Σ c_k e^{ikt}),
+//! `inverted_ellipse {center, semi_axes, angle?}`,
+//! `letter_c {center, radius, half_width, opening, angle?}`; see [`crate::geometry`] for what
+//! each parameter means.
+
+pub mod error;
+pub mod model;
+mod shapes;
+mod spec;
+
+pub use error::{SceneError, SceneProblem};
+pub use model::{
+    DEFAULT_DAMPING, DEFAULT_GAIN, DEFAULT_GOAL_TOLERANCE, DEFAULT_K, DEFAULT_MASS, DEFAULT_T_MAX,
+    MAX_NODES, MIN_NODES, NavigationSpec, RobotModel, RobotSpec, Scene, SimulationSpec,
+};

@@ -1,0 +1,83 @@
+//! [`SceneError`]: what is wrong with a scene file, naming the file, the table or field
+//! (`obstacles[2].radius`) and the numbers.
+
+use crate::C64;
+use crate::geometry::{BoundaryName, GeometryError, ShapeError};
+use crate::transform::Location;
+
+/// A scene file that cannot be used: where it came from and what is wrong.
+#[derive(Debug, thiserror::Error)]
+#[error("{source_name}: {problem}")]
+pub struct SceneError {
+    /// The file name (or whatever name the text was given).
+    pub source_name: String,
+    /// Boxed: some problems carry a lot of data, and errors should be cheap to return.
+    pub problem: Box<SceneProblem>,
+}
+
+/// What is wrong with a scene.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneProblem {
+    #[error("cannot read the file: {0}")]
+    Io(#[source] std::io::Error),
+    /// Malformed TOML, an unknown key or shape, a missing field or a wrong type; the message
+    /// comes from the TOML parser and shows the line and column.
+    #[error("{0}")]
+    Syntax(String),
+    /// A table with an unknown key or shape, a missing field or a wrong type.
+    #[error("{field} (line {line}): {message}")]
+    Table {
+        field: String,
+        line: usize,
+        message: String,
+    },
+    #[error("{field} = {value} is not a finite number")]
+    NotFinite { field: String, value: f64 },
+    #[error("{field} = {value} {expected}")]
+    OutOfRange {
+        field: String,
+        value: f64,
+        expected: &'static str,
+    },
+    #[error("{field} = {value} must be an integer frequency with |k| ≤ 4096")]
+    NotInteger { field: String, value: f64 },
+    #[error(
+        "workspace.nodes = {value} must be a power of two between {} and {}",
+        super::MIN_NODES,
+        super::MAX_NODES
+    )]
+    InvalidNodes { value: i64 },
+    #[error("{field} is only allowed for {allowed} robots, but this robot is {model}")]
+    NotForModel {
+        field: String,
+        allowed: &'static str,
+        model: &'static str,
+    },
+    #[error("{field}: {error}")]
+    Shape {
+        field: String,
+        #[source]
+        error: ShapeError,
+    },
+    #[error("{0}")]
+    Geometry(#[source] GeometryError),
+    #[error(
+        "{field} ({x}, {y}) is {place}; it must lie strictly inside the workspace",
+        x = .point.re, y = .point.im, place = describe(.location, .boundary)
+    )]
+    Placement {
+        field: String,
+        point: C64,
+        location: Location,
+        boundary: BoundaryName,
+    },
+}
+
+fn describe(location: &Location, boundary: &BoundaryName) -> String {
+    match location {
+        Location::Inside => "inside the workspace".to_string(),
+        Location::OnBoundary(_) => format!("on {boundary}"),
+        Location::Outside(crate::transform::BoundaryRole::Outer) => format!("beyond {boundary}"),
+        Location::Outside(_) => format!("inside {boundary}"),
+    }
+}

@@ -1,0 +1,315 @@
+//! [`Scene`]: a scene file turned into validated library types — the workspace [`Region`],
+//! map settings, the navigation goal, robots and simulation limits.
+//!
+//! Parsing happens once, here: TOML → [`super::spec`] structs (unknown keys and shapes are
+//! errors listing what is allowed) → checked values. Every number must be finite; sizes,
+//! gains, masses, speeds and times positive; damping ≥ 0; k ≥ 1; the map centre, the goal and
+//! every robot start strictly inside the workspace.
+
+use super::error::{SceneError, SceneProblem};
+use super::shapes::to_shape;
+use super::spec::{ModelName, RobotTable, SceneFile, ShapeTable, parse_table};
+use crate::C64;
+use crate::geometry::{BoundaryName, Region};
+use crate::transform::{BoundaryRole, Location};
+use std::path::Path;
+
+/// Default exponent k of the Koditschek–Rimon navigation function (the paper's value).
+pub const DEFAULT_K: f64 = 6.0;
+/// Default controller gain K.
+pub const DEFAULT_GAIN: f64 = 1.0;
+/// Default robot mass m (dynamic robots).
+pub const DEFAULT_MASS: f64 = 1.0;
+/// Default damping λ (dynamic robots); the paper's examples use 3.2 and 5.
+pub const DEFAULT_DAMPING: f64 = 1.0;
+/// Default simulated time limit.
+pub const DEFAULT_T_MAX: f64 = 200.0;
+/// Default distance to the goal at which a robot has arrived.
+pub const DEFAULT_GOAL_TOLERANCE: f64 = 1e-6;
+/// Smallest `workspace.nodes` accepted.
+pub const MIN_NODES: usize = 16;
+/// Largest `workspace.nodes` accepted.
+pub const MAX_NODES: usize = 1 << 16;
+
+/// A validated scene.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// The workspace; `region.shape(role).kind()` names each boundary's shape.
+    pub region: Region,
+    /// The map centre z_c (`workspace.center`), strictly inside the workspace; `None`: use
+    /// [`Region::default_center`].
+    pub center: Option<C64>,
+    /// The stopping tolerance of the map iteration (`workspace.tolerance`), in (0, 1); `None`:
+    /// the map's default (1e-13).
+    pub tolerance: Option<f64>,
+    /// Expert override of the nodes per boundary (`workspace.nodes`), a power of two in
+    /// [`MIN_NODES`]..=[`MAX_NODES`]; `None`: the solver chooses.
+    pub nodes: Option<usize>,
+    /// The goal and navigation-function exponent, if the scene navigates.
+    pub navigation: Option<NavigationSpec>,
+    /// The robots, in file order.
+    pub robots: Vec<RobotSpec>,
+    /// Simulation limits (defaults if the table is absent).
+    pub simulation: SimulationSpec,
+}
+
+/// `[navigation]`: where robots go.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NavigationSpec {
+    /// The goal q_d, strictly inside the workspace.
+    pub goal: C64,
+    /// The exponent k ≥ 1 of the navigation function (default [`DEFAULT_K`]).
+    pub k: f64,
+}
+
+/// Which feedback law drives a robot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RobotModel {
+    /// ẋ = −K conj(T′(x)) ∇φ(T(x)) (optionally speed-normalised).
+    Kinematic,
+    /// m ẍ = −K conj(T′(x)) ∇φ(T(x)) − λ ẋ.
+    Dynamic,
+}
+
+impl RobotModel {
+    /// The scene-file name: `kinematic` or `dynamic`.
+    pub fn name(self) -> &'static str {
+        match self {
+            RobotModel::Kinematic => "kinematic",
+            RobotModel::Dynamic => "dynamic",
+        }
+    }
+}
+
+/// `[[robots]]`: one robot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RobotSpec {
+    pub model: RobotModel,
+    /// The start, strictly inside the workspace.
+    pub start: C64,
+    /// The gain K > 0 (default [`DEFAULT_GAIN`]).
+    pub gain: f64,
+    /// The mass m > 0 (dynamic robots; [`DEFAULT_MASS`] and unused for kinematic ones).
+    pub mass: f64,
+    /// The damping λ ≥ 0 (dynamic robots; [`DEFAULT_DAMPING`] and unused for kinematic ones).
+    pub damping: f64,
+    /// Kinematic robots only: drive with the speed-normalised law at this speed > 0.
+    pub speed: Option<f64>,
+}
+
+/// `[simulation]`: limits of the trajectory integration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimulationSpec {
+    /// The simulated time limit > 0 (default [`DEFAULT_T_MAX`]).
+    pub t_max: f64,
+    /// Arrival distance to the goal > 0 (default [`DEFAULT_GOAL_TOLERANCE`]).
+    pub goal_tolerance: f64,
+}
+
+impl Default for SimulationSpec {
+    fn default() -> Self {
+        Self {
+            t_max: DEFAULT_T_MAX,
+            goal_tolerance: DEFAULT_GOAL_TOLERANCE,
+        }
+    }
+}
+
+impl Scene {
+    /// Reads and validates a scene file.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, SceneError> {
+        let path = path.as_ref();
+        let source_name = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+            source_name: source_name.clone(),
+            problem: Box::new(SceneProblem::Io(e)),
+        })?;
+        Self::from_toml_str(&text, &source_name)
+    }
+
+    /// Parses and validates scene text; `source_name` names it in errors.
+    pub fn from_toml_str(text: &str, source_name: &str) -> Result<Self, SceneError> {
+        Self::parse(text).map_err(|problem| SceneError {
+            source_name: source_name.to_string(),
+            problem: Box::new(problem),
+        })
+    }
+
+    /// The boundary in `role` with its shape kind, for messages (`obstacles[1] (ellipse)`).
+    pub fn boundary_name(&self, role: BoundaryRole) -> BoundaryName {
+        name_in(&self.region, role)
+    }
+
+    fn parse(text: &str) -> Result<Self, SceneProblem> {
+        let file: SceneFile =
+            toml::from_str(text).map_err(|e| SceneProblem::Syntax(e.to_string()))?;
+        let shape = |raw, field: &str| {
+            let table: ShapeTable = parse_table(raw, field, text)?;
+            to_shape(&table, field)
+        };
+        let outer = shape(&file.workspace.boundary, "workspace.boundary")?;
+        let obstacles = file
+            .obstacles
+            .iter()
+            .enumerate()
+            .map(|(i, raw)| shape(raw, &format!("obstacles[{i}]")))
+            .collect::<Result<Vec<_>, _>>()?;
+        let region = Region::new(outer, obstacles).map_err(SceneProblem::Geometry)?;
+
+        let workspace = &file.workspace;
+        let center = workspace
+            .center
+            .map(|c| inside(&region, "workspace.center", c))
+            .transpose()?;
+        let tolerance = workspace
+            .tolerance
+            .map(|t| {
+                finite("workspace.tolerance", t)?;
+                in_range(
+                    "workspace.tolerance",
+                    t,
+                    t > 0.0 && t < 1.0,
+                    "must lie in (0, 1)",
+                )
+            })
+            .transpose()?;
+        let nodes = workspace.nodes.map(check_nodes).transpose()?;
+        let navigation = file
+            .navigation
+            .as_ref()
+            .map(|nav| -> Result<_, SceneProblem> {
+                let goal = inside(&region, "navigation.goal", nav.goal)?;
+                let k = nav.k.unwrap_or(DEFAULT_K);
+                finite("navigation.k", k)?;
+                in_range("navigation.k", k, k >= 1.0, "must be ≥ 1")?;
+                Ok(NavigationSpec { goal, k })
+            })
+            .transpose()?;
+        let robots = file
+            .robots
+            .iter()
+            .enumerate()
+            .map(|(i, raw)| {
+                let robot: RobotTable = parse_table(raw, &format!("robots[{i}]"), text)?;
+                to_robot(&region, i, &robot)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let simulation = match &file.simulation {
+            None => SimulationSpec::default(),
+            Some(sim) => SimulationSpec {
+                t_max: positive("simulation.t_max", sim.t_max.unwrap_or(DEFAULT_T_MAX))?,
+                goal_tolerance: positive(
+                    "simulation.goal_tolerance",
+                    sim.goal_tolerance.unwrap_or(DEFAULT_GOAL_TOLERANCE),
+                )?,
+            },
+        };
+        Ok(Self {
+            region,
+            center,
+            tolerance,
+            nodes,
+            navigation,
+            robots,
+            simulation,
+        })
+    }
+}
+
+fn to_robot(region: &Region, i: usize, robot: &RobotTable) -> Result<RobotSpec, SceneProblem> {
+    let field = |name: &str| format!("robots[{i}].{name}");
+    let model = match robot.model {
+        ModelName::Kinematic => RobotModel::Kinematic,
+        ModelName::Dynamic => RobotModel::Dynamic,
+    };
+    let only_for = |name: &str, value: Option<f64>, allowed: RobotModel| match value {
+        Some(_) if model != allowed => Err(SceneProblem::NotForModel {
+            field: field(name),
+            allowed: allowed.name(),
+            model: model.name(),
+        }),
+        _ => Ok(()),
+    };
+    only_for("mass", robot.mass, RobotModel::Dynamic)?;
+    only_for("damping", robot.damping, RobotModel::Dynamic)?;
+    only_for("speed", robot.speed, RobotModel::Kinematic)?;
+    let damping = robot.damping.unwrap_or(DEFAULT_DAMPING);
+    finite(&field("damping"), damping)?;
+    in_range(&field("damping"), damping, damping >= 0.0, "must be ≥ 0")?;
+    Ok(RobotSpec {
+        model,
+        start: inside(region, &field("start"), robot.start)?,
+        gain: positive(&field("gain"), robot.gain.unwrap_or(DEFAULT_GAIN))?,
+        mass: positive(&field("mass"), robot.mass.unwrap_or(DEFAULT_MASS))?,
+        damping,
+        speed: robot
+            .speed
+            .map(|s| positive(&field("speed"), s))
+            .transpose()?,
+    })
+}
+
+fn check_nodes(value: i64) -> Result<usize, SceneProblem> {
+    usize::try_from(value)
+        .ok()
+        .filter(|n| n.is_power_of_two() && (MIN_NODES..=MAX_NODES).contains(n))
+        .ok_or(SceneProblem::InvalidNodes { value })
+}
+
+fn finite(field: &str, value: f64) -> Result<f64, SceneProblem> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(SceneProblem::NotFinite {
+            field: field.to_string(),
+            value,
+        })
+    }
+}
+
+fn in_range(
+    field: &str,
+    value: f64,
+    ok: bool,
+    expected: &'static str,
+) -> Result<f64, SceneProblem> {
+    if ok {
+        Ok(value)
+    } else {
+        Err(SceneProblem::OutOfRange {
+            field: field.to_string(),
+            value,
+            expected,
+        })
+    }
+}
+
+fn positive(field: &str, value: f64) -> Result<f64, SceneProblem> {
+    finite(field, value)?;
+    in_range(field, value, value > 0.0, "must be positive")
+}
+
+/// A point that must lie strictly inside the workspace.
+fn inside(region: &Region, field: &str, [x, y]: [f64; 2]) -> Result<C64, SceneProblem> {
+    finite(&format!("{field}[0]"), x)?;
+    finite(&format!("{field}[1]"), y)?;
+    let point = C64::new(x, y);
+    match region.locate(point) {
+        Location::Inside => Ok(point),
+        location @ (Location::OnBoundary(role) | Location::Outside(role)) => {
+            Err(SceneProblem::Placement {
+                field: field.to_string(),
+                point,
+                location,
+                boundary: name_in(region, role),
+            })
+        }
+    }
+}
+
+fn name_in(region: &Region, role: BoundaryRole) -> BoundaryName {
+    BoundaryName {
+        role,
+        kind: region.shape(role).kind(),
+    }
+}

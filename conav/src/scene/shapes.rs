@@ -1,0 +1,97 @@
+//! Shape tables of a scene file → [`Shape`]s. Parameter checks are the shape constructors'
+//! own; their errors are tagged with the table (`obstacles[2]`).
+
+use super::error::SceneProblem;
+use super::spec::ShapeTable;
+use crate::C64;
+use crate::geometry::{
+    Circle, Ellipse, Fourier, FourierTerm, InvertedEllipse, LetterC, Polar, RadiusTerm, Shape,
+    ShapeError,
+};
+
+/// Largest |k| accepted for a Fourier or polar term (far beyond anything resolvable).
+const MAX_FREQUENCY: f64 = 4096.0;
+
+/// The shape described by `table`, named `field` in errors.
+pub(crate) fn to_shape(table: &ShapeTable, field: &str) -> Result<Shape, SceneProblem> {
+    let tag = |error: ShapeError| SceneProblem::Shape {
+        field: field.to_string(),
+        error,
+    };
+    let point = |[x, y]: [f64; 2]| C64::new(x, y);
+    Ok(match table {
+        ShapeTable::Circle { center, radius } => {
+            Circle::new(point(*center), *radius).map_err(tag)?.into()
+        }
+        ShapeTable::Ellipse {
+            center,
+            semi_axes,
+            angle,
+        } => Ellipse::new(point(*center), *semi_axes, *angle)
+            .map_err(tag)?
+            .into(),
+        ShapeTable::Polar { center, radius } => {
+            let mut terms = Vec::with_capacity(radius.len());
+            for (i, &[k, a, b]) in radius.iter().enumerate() {
+                let k = frequency(k, &format!("{field}.radius[{i}] (k)"))?;
+                if k < 0 {
+                    return Err(SceneProblem::OutOfRange {
+                        field: format!("{field}.radius[{i}] (k)"),
+                        value: f64::from(k),
+                        expected: "must be ≥ 0 (r(t) is a real Fourier series in cos kt, sin kt)",
+                    });
+                }
+                terms.push(RadiusTerm {
+                    k: k.unsigned_abs(),
+                    a,
+                    b,
+                });
+            }
+            Polar::new(point(*center), &terms).map_err(tag)?.into()
+        }
+        ShapeTable::Fourier { coefficients } => {
+            let mut terms = Vec::with_capacity(coefficients.len());
+            for (i, &[k, re, im]) in coefficients.iter().enumerate() {
+                let k = frequency(k, &format!("{field}.coefficients[{i}] (k)"))?;
+                terms.push(FourierTerm {
+                    k,
+                    c: C64::new(re, im),
+                });
+            }
+            Fourier::new(&terms).map_err(tag)?.into()
+        }
+        ShapeTable::InvertedEllipse {
+            center,
+            semi_axes,
+            angle,
+        } => InvertedEllipse::new(point(*center), *semi_axes, *angle)
+            .map_err(tag)?
+            .into(),
+        ShapeTable::LetterC {
+            center,
+            radius,
+            half_width,
+            opening,
+            angle,
+        } => LetterC::new(point(*center), *radius, *half_width, *opening, *angle)
+            .map_err(tag)?
+            .into(),
+    })
+}
+
+/// An integer frequency k given as a TOML number.
+fn frequency(k: f64, field: &str) -> Result<i32, SceneProblem> {
+    if !k.is_finite() {
+        return Err(SceneProblem::NotFinite {
+            field: field.to_string(),
+            value: k,
+        });
+    }
+    if k.fract() != 0.0 || k.abs() > MAX_FREQUENCY {
+        return Err(SceneProblem::NotInteger {
+            field: field.to_string(),
+            value: k,
+        });
+    }
+    Ok(k as i32)
+}

@@ -1,0 +1,128 @@
+//! The TOML schema of a scene file, as serde structs that reject unknown keys. These hold raw
+//! numbers; [`super::model`] turns them into validated library types.
+
+use serde::Deserialize;
+use toml::Spanned;
+
+/// A table kept raw with its place in the file, deserialized on its own later so that errors
+/// can name it (`obstacles[2]`): serde's internally tagged enums lose the position inside.
+pub(crate) type RawTable = Spanned<toml::Table>;
+
+/// A whole scene file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct SceneFile {
+    pub workspace: WorkspaceTable,
+    /// [`ShapeTable`]s.
+    #[serde(default)]
+    pub obstacles: Vec<RawTable>,
+    pub navigation: Option<NavigationTable>,
+    /// [`RobotTable`]s.
+    #[serde(default)]
+    pub robots: Vec<RawTable>,
+    pub simulation: Option<SimulationTable>,
+}
+
+/// `[workspace]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct WorkspaceTable {
+    /// A [`ShapeTable`].
+    pub boundary: RawTable,
+    pub center: Option<[f64; 2]>,
+    pub tolerance: Option<f64>,
+    pub nodes: Option<i64>,
+}
+
+/// A shape, `shape = "…"` selecting the kind; angles in radians.
+#[derive(Debug, Deserialize)]
+#[serde(tag = "shape", rename_all = "snake_case", deny_unknown_fields)]
+pub(crate) enum ShapeTable {
+    Circle {
+        center: [f64; 2],
+        radius: f64,
+    },
+    Ellipse {
+        center: [f64; 2],
+        semi_axes: [f64; 2],
+        #[serde(default)]
+        angle: f64,
+    },
+    /// `radius = [[k, a_k, b_k], …]`.
+    Polar {
+        center: [f64; 2],
+        radius: Vec<[f64; 3]>,
+    },
+    /// `coefficients = [[k, re, im], …]`.
+    Fourier {
+        coefficients: Vec<[f64; 3]>,
+    },
+    InvertedEllipse {
+        center: [f64; 2],
+        semi_axes: [f64; 2],
+        #[serde(default)]
+        angle: f64,
+    },
+    LetterC {
+        center: [f64; 2],
+        radius: f64,
+        half_width: f64,
+        opening: f64,
+        #[serde(default)]
+        angle: f64,
+    },
+}
+
+/// `[navigation]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct NavigationTable {
+    pub goal: [f64; 2],
+    pub k: Option<f64>,
+}
+
+/// The `model` of a robot.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub(crate) enum ModelName {
+    Kinematic,
+    Dynamic,
+}
+
+/// `[[robots]]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RobotTable {
+    pub model: ModelName,
+    pub start: [f64; 2],
+    pub gain: Option<f64>,
+    pub mass: Option<f64>,
+    pub damping: Option<f64>,
+    pub speed: Option<f64>,
+}
+
+/// `[simulation]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct SimulationTable {
+    pub t_max: Option<f64>,
+    pub goal_tolerance: Option<f64>,
+}
+
+/// Deserializes a raw table as `T`; errors name the table (`field`) and its line in `text`.
+pub(crate) fn parse_table<T: serde::de::DeserializeOwned>(
+    raw: &RawTable,
+    field: &str,
+    text: &str,
+) -> Result<T, super::SceneProblem> {
+    toml::Value::Table(raw.get_ref().clone())
+        .try_into()
+        .map_err(|e: toml::de::Error| super::SceneProblem::Table {
+            field: field.to_string(),
+            line: text[..raw.span().start.min(text.len())]
+                .matches('\n')
+                .count()
+                + 1,
+            message: e.message().to_string(),
+        })
+}
