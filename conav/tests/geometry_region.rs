@@ -545,3 +545,21 @@ fn a_region_without_obstacles() {
         region.diameter()
     );
 }
+
+#[test]
+fn interior_point_of_a_thin_tilted_ellipse() {
+    let thin = Ellipse::new(c(0.2, 0.1), [0.5, 0.003], 0.7).unwrap();
+    let region = Region::new(circle(0.0, 0.0, 2.0), vec![thin.into()]).unwrap();
+    let z = region.interior_point(0);
+    let role = BoundaryRole::Obstacle(0);
+    assert_eq!(
+        region.locate(z),
+        Location::Outside(role),
+        "interior point {z}"
+    );
+    let depth = region.distance(role, z);
+    assert!(
+        depth > 0.0029,
+        "interior point {z} only {depth:e} deep (semi-minor axis 0.003)"
+    );
+}

@@ -9,7 +9,7 @@ use crate::transform::BoundaryRole;
 ///
 /// Why so small: the polyline used for validation is within ~1e-6 of the curve only after
 /// Newton refinement, and validation judges geometry, not solvability. A conformal solver needs
-/// far more (node spacing below the gap); it can read the gaps from [`crate::geometry::Region::gap`].
+/// far more (node spacing below the gap); it can read the gaps from [`crate::geometry::Region::gaps`].
 pub const MIN_GAP_RELATIVE: f64 = 1e-6;
 
 /// An obstacle smaller than this fraction of the region's diameter is rejected as a unit mistake.

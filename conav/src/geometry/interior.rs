@@ -2,8 +2,9 @@
 //! conformal map of its exterior needs) and a default centre of the workspace.
 //!
 //! Both maximise a clearance over a grid on the bounding box (refined to a finer grid when
-//! too few grid points fall in the set, e.g. thin arms of a letter C), then refine the best
-//! grid point by compass search (step halved whenever no neighbour improves). Distances are
+//! too few grid points fall in the set, e.g. thin arms of a letter C; for obstacles also over
+//! points stepped inwards from the boundary), then refine the best point by compass search
+//! (step halved whenever no neighbour improves). Distances are
 //! to the sampled polylines, within ~1e-6·diameter of the curves, which is plenty for
 //! "far from the boundary".
 
@@ -28,8 +29,9 @@ impl Region {
         let index = self.index(crate::transform::BoundaryRole::Obstacle(i));
         let poly = self.polyline_at(index);
         let score = |z: C64| (poly.winding(z) != 0).then(|| poly.distance(z));
-        maximise(poly.bbox, score)
-            .unwrap_or_else(|| panic!("no grid point inside obstacles[{i}] on a {MAX_GRID}² grid"))
+        maximise(poly.bbox, &inward_seeds(poly), score).unwrap_or_else(|| {
+            panic!("no point found inside obstacles[{i}]: thinner than its polyline segments")
+        })
     }
 
     /// A point of the workspace as far as possible from every boundary (maximum of the
@@ -55,27 +57,45 @@ impl Region {
             }
             Some(clearance)
         };
-        maximise(outer.bbox, score).expect("no grid point inside the workspace")
+        maximise(outer.bbox, &[], score).expect("no grid point inside the workspace")
     }
 }
 
-/// The maximiser of `score` (None outside the set) over a grid on `bbox`, refined by compass
-/// search; None if the grid never hits the set.
-fn maximise(bbox: super::BoundingBox, score: impl Fn(C64) -> Option<f64>) -> Option<C64> {
+/// Points stepped from the boundary of an obstacle (clockwise, so its inside is on the right)
+/// into it by 1, 2, 4, … longest segments, at 128 places along it.
+fn inward_seeds(poly: &Polyline) -> Vec<C64> {
+    let n = poly.p.len() - 1;
+    let mut seeds = Vec::new();
+    for j in (0..n).step_by((n / 128).max(1)) {
+        let tangent = poly.p[j + 1] - poly.p[(j + n - 1) % n];
+        let inward = -C64::i() * tangent / tangent.norm();
+        seeds.extend((0..10).map(|k| poly.p[j] + inward * poly.max_segment * f64::from(1 << k)));
+    }
+    seeds
+}
+
+/// The maximiser of `score` (None outside the set) over a grid on `bbox` and the `seeds`,
+/// refined by compass search; None if neither hits the set.
+fn maximise(
+    bbox: super::BoundingBox,
+    seeds: &[C64],
+    score: impl Fn(C64) -> Option<f64>,
+) -> Option<C64> {
     let size = bbox.size();
     let mut grid = GRID;
     let (mut best, mut best_score, mut spacing) = loop {
         let (dx, dy) = (size.re / grid as f64, size.im / grid as f64);
         let mut hits = 0;
         let mut best: Option<(C64, f64)> = None;
-        for iy in 0..grid {
-            for ix in 0..grid {
-                let z = bbox.min + C64::new((ix as f64 + 0.5) * dx, (iy as f64 + 0.5) * dy);
-                if let Some(s) = score(z) {
-                    hits += 1;
-                    if best.is_none_or(|(_, b)| s > b) {
-                        best = Some((z, s));
-                    }
+        let grid_points = (0..grid * grid).map(|k| {
+            let (ix, iy) = ((k % grid) as f64, (k / grid) as f64);
+            bbox.min + C64::new((ix + 0.5) * dx, (iy + 0.5) * dy)
+        });
+        for z in grid_points.chain(seeds.iter().copied()) {
+            if let Some(s) = score(z) {
+                hits += 1;
+                if best.is_none_or(|(_, b)| s > b) {
+                    best = Some((z, s));
                 }
             }
         }

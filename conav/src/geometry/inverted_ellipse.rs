@@ -6,8 +6,8 @@
 //! ```
 //!
 //! γ(0) − center = a·e^{i·angle} and γ(π/2) − center = −i b·e^{i·angle}. The reciprocal of the
-//! ellipse D is a simple closed curve around 0 for any a, b > 0; for a/b ≳ 1.7 it is a
-//! non-convex "peanut" pinched along the b-axis. Traversed clockwise (1/D reverses D).
+//! ellipse D is a simple closed curve around 0 for any a, b > 0; for a/b > √2 it is a
+//! non-convex "peanut" pinched across the first axis. Traversed clockwise (1/D reverses D).
 //! Derivatives: D″ = −D, so γ′ = −e^{i·angle} a b D′/D² and γ″ = e^{i·angle} a b (2D′²/D³ + 1/D).
 
 use super::Curve;

@@ -3,7 +3,7 @@
 //! Which side of a boundary a point lies on: far from the boundary (more than
 //! [`NEAR_SEGMENTS`] polyline segments away) by the winding number of the polyline, which
 //! cannot differ from the curve's there; near it, by the exact nearest point (Newton-refined,
-//! see [`super::nearest`]) and the side of the tangent: the workspace is on the left,
+//! see the private `nearest` module) and the side of the tangent: the workspace is on the left,
 //! Im(conj(γ′(t))·(z − γ(t))) > 0. This is correct down to [`ON_BOUNDARY_TOL`] × diameter.
 
 use super::nearest::nearest;

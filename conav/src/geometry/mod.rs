@@ -7,7 +7,7 @@
 //! * [`circle`], [`ellipse`], [`polar`], [`fourier`], [`inverted_ellipse`], [`letter_c`] —
 //!   the shapes, each validating its parameters.
 //! * [`shape`] — [`Shape`], the enum over all shapes.
-//! * [`orientation`] — signed area, [`Orientation`], and [`Oriented`] (a curve, maybe reversed).
+//! * [`mod@orientation`] — signed area, [`Orientation`], and [`Oriented`] (a curve, maybe reversed).
 //! * [`bounding_box`] — axis-aligned boxes.
 //! * [`region`] — [`Region`]: a validated, oriented workspace.
 //! * [`locate`] — point location and distances in a region.

@@ -3,7 +3,7 @@
 //! clockwise: the workspace lies on the left of every boundary).
 //!
 //! Construction samples each boundary ([`Shape::sample_count`] points), checks it (see
-//! [`super::validate`]), detects its orientation from the signed area of the samples
+//! the private `validate` module), detects its orientation from the signed area of the samples
 //! (trapezoidal rule, spectrally accurate) and keeps the oriented polyline for point location
 //! and distances.
 

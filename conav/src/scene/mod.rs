@@ -1,8 +1,8 @@
 //! Scene files (TOML) parsed into validated library types: the only place that reads external
 //! configuration.
 //!
-//! * [`spec`] (private) — the TOML schema as serde structs with unknown keys denied.
-//! * [`shapes`] (private) — shape tables → [`crate::geometry::Shape`].
+//! * `spec` (private) — the TOML schema as serde structs with unknown keys denied.
+//! * `shapes` (private) — shape tables → [`crate::geometry::Shape`].
 //! * [`model`] — [`Scene`] and its parts, [`Scene::load`] and [`Scene::from_toml_str`].
 //! * [`error`] — [`SceneError`], naming the file, the field and the problem.
 //!

@@ -1,7 +1,7 @@
 //! [`Scene`]: a scene file turned into validated library types — the workspace [`Region`],
 //! map settings, the navigation goal, robots and simulation limits.
 //!
-//! Parsing happens once, here: TOML → [`super::spec`] structs (unknown keys and shapes are
+//! Parsing happens once, here: TOML → `spec` structs (unknown keys and shapes are
 //! errors listing what is allowed) → checked values. Every number must be finite; sizes,
 //! gains, masses, speeds and times positive; damping ≥ 0; k ≥ 1; the map centre, the goal and
 //! every robot start strictly inside the workspace.
