@@ -18,7 +18,7 @@ const MAX_NEWTON: usize = 30;
 /// The nearest point γ(t) of a curve to a query point.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Foot {
-    /// The parameter of the nearest point.
+    /// The parameter of the nearest point, on the oriented boundary curve.
     pub t: f64,
     /// γ(t).
     pub point: C64,
