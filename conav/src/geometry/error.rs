@@ -9,7 +9,7 @@ use crate::transform::BoundaryRole;
 ///
 /// Why so small: the polyline used for validation is within ~1e-6 of the curve only after
 /// Newton refinement, and validation judges geometry, not solvability. A conformal solver needs
-/// far more (node spacing below the gap); it can read the gaps from [`crate::geometry::Region::gap`].
+/// far more (node spacing below the gap); it can read the gaps from [`crate::geometry::Region::gaps`].
 pub const MIN_GAP_RELATIVE: f64 = 1e-6;
 
 /// An obstacle smaller than this fraction of the region's diameter is rejected as a unit mistake.
@@ -117,8 +117,8 @@ pub enum GeometryError {
     )]
     CrossesOuter { obstacle: BoundaryName, point: C64 },
     #[error(
-        "{obstacle} lies outside the outer boundary {outer} (its point ({x:.6}, {y:.6}) is \
-         outside); obstacles must lie strictly inside the workspace",
+        "{obstacle} lies outside {outer}: its point ({x:.6}, {y:.6}) is beyond it; obstacles \
+         must lie strictly inside the workspace",
         x = .point.re, y = .point.im
     )]
     OutsideOuter {

@@ -19,9 +19,10 @@ pub(crate) fn check_regular(name: BoundaryName, samples: &Samples) -> Result<(),
     let n = samples.len();
     for j in 0..n {
         let (p, d) = (samples.p[j], samples.d[j]);
-        if !(p.re.is_finite() && p.im.is_finite() && d.re.is_finite() && d.im.is_finite())
-            || !samples.sag[j].is_finite()
-        {
+        let finite = [p.re, p.im, d.re, d.im, samples.sag[j]]
+            .iter()
+            .all(|v| v.is_finite());
+        if !finite {
             let point = if p.re.is_finite() && p.im.is_finite() {
                 d
             } else {
@@ -34,9 +35,10 @@ pub(crate) fn check_regular(name: BoundaryName, samples: &Samples) -> Result<(),
             });
         }
     }
-    let mean_speed = samples.d.iter().map(|d| d.norm()).sum::<f64>() / n as f64;
+    let speed = |j: usize| samples.d[j].norm_sqr().sqrt();
+    let mean_speed = (0..n).map(speed).sum::<f64>() / n as f64;
     for j in 0..n {
-        let speed = samples.d[j].norm();
+        let speed = speed(j);
         if speed <= DEGENERATE_SPEED_RELATIVE * mean_speed {
             return Err(GeometryError::DegenerateDerivative {
                 boundary: name,
