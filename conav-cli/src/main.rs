@@ -1,5 +1,50 @@
 //! `conav` — command-line front end: argument parsing, I/O, progress and exit codes.
+//! Everything numerical lives in the `conav` library.
 
-fn main() {
-    println!("conav: under construction");
+mod csv;
+mod eval_cmd;
+mod map_cmd;
+mod progress;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Provably correct robot navigation in 2-D workspaces by conformal maps onto sphere worlds.
+#[derive(Parser, Debug)]
+#[command(name = "conav", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Build the conformal map of a scene and report on it.
+    Map(map_cmd::MapArgs),
+    /// Evaluate T and T′ at the points of a CSV file (x,y rows), writing CSV to stdout.
+    Eval(eval_cmd::EvalArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Map(args) => map_cmd::run(&args),
+        Command::Eval(args) => eval_cmd::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The scene argument shared by the commands.
+#[derive(clap::Args, Debug)]
+struct SceneArg {
+    /// Scene file (TOML).
+    scene: PathBuf,
 }

@@ -222,15 +222,20 @@ impl ComposedMap {
         }
         let mut refinements = 0;
         loop {
-            let mut map = iterate(domain, &curves, &counts, params, observer)?;
+            let probe = adaptive && refinements < params.max_refinements;
+            let mut map = match iterate(domain, &curves, &counts, params, probe, observer)? {
+                Built::Map(map) => map,
+                Built::Refine(new_counts) => {
+                    counts = new_counts;
+                    refinements += 1;
+                    continue;
+                }
+            };
             let unresolved: Vec<usize> = (0..=m)
                 .filter(|&b| map.report.resolution[b] > params.tolerance && counts[b] < MAX_NODES)
                 .collect();
             let converged = map.report.converged();
-            if adaptive
-                && refinements < params.max_refinements
-                && (!unresolved.is_empty() || !converged)
-            {
+            if probe && (!unresolved.is_empty() || !converged) {
                 // Refine the unresolved boundaries, or all of them if the iteration failed
                 // while every correspondence looked resolved.
                 let targets: Vec<usize> = if unresolved.is_empty() {
@@ -371,14 +376,29 @@ impl State {
     }
 }
 
-/// One build at fixed node counts.
+/// The outcome of one build at fixed node counts.
+enum Built {
+    Map(ComposedMap),
+    /// The resolution probe found under-resolved boundaries: rebuild with these counts.
+    Refine(Vec<usize>),
+}
+
+/// The change per sweep below which the boundary images are close enough to their final
+/// shape for the resolution probe to judge the node counts.
+const PROBE_CHANGE: f64 = 1e-4;
+
+/// One build at fixed node counts. With `probe`, the resolution of every boundary
+/// correspondence is checked once the change falls below [`PROBE_CHANGE`], and the build is
+/// abandoned early if some boundary needs more nodes (so little work is wasted at low counts).
 fn iterate(
     domain: &Domain<'_>,
     curves: &[&dyn Curve],
     counts: &[usize],
     params: &KoebeParams,
+    probe: bool,
     observer: &mut dyn FnMut(Progress<'_>),
-) -> Result<ComposedMap, KoebeError> {
+) -> Result<Built, KoebeError> {
+    let mut probed = !probe;
     let m = domain.obstacles.len();
     let (z0, dz0): (Vec<Vec<C64>>, Vec<Vec<C64>>) = curves
         .iter()
@@ -443,6 +463,26 @@ fn iterate(
             termination = Termination::Converged;
             break;
         }
+        if !probed && change < PROBE_CHANGE {
+            probed = true;
+            let refined: Vec<usize> = state
+                .z
+                .iter()
+                .zip(counts)
+                .map(|(z, &n)| {
+                    let disk = fit_circle(z).0;
+                    let u: Vec<C64> = z.iter().map(|w| (w - disk.center) / disk.radius).collect();
+                    if nodes::spectral_tail(&u) > params.tolerance && n < MAX_NODES {
+                        nodes::refined_count(&u, params.tolerance)
+                    } else {
+                        n
+                    }
+                })
+                .collect();
+            if refined != counts {
+                return Ok(Built::Refine(refined));
+            }
+        }
         if change < 0.5 * best {
             best = change;
             since_best = 0;
@@ -496,8 +536,17 @@ fn iterate(
         build_seconds: 0.0,
     };
     let cat = |v: &[Vec<C64>]| v.iter().flatten().copied().collect::<Vec<C64>>();
-    let compact = Barycentric::new(cat(&z0), cat(&tangents), cat(&images), cat(&derivs));
-    Ok(ComposedMap {
+    // Trapezoidal weights h_b·η′ with h_b = 2π/n_b: boundaries with different node counts must
+    // be weighted by their own spacing for the sum to be the domain's Cauchy integral.
+    let weights: Vec<C64> = tangents
+        .iter()
+        .flat_map(|t| {
+            let h = 1.0 / t.len() as f64;
+            t.iter().map(move |d| d * h)
+        })
+        .collect();
+    let compact = Barycentric::new(cat(&z0), weights, cat(&images), cat(&derivs));
+    Ok(Built::Map(ComposedMap {
         maps,
         compact,
         rotation,
@@ -506,7 +555,7 @@ fn iterate(
         boundary_images: images,
         boundary_derivs: derivs,
         report,
-    })
+    }))
 }
 
 /// Least-squares circle through points (Kåsa's algebraic fit, exact for points on a circle),

@@ -61,26 +61,18 @@ pub fn spectral_tail(values: &[C64]) -> f64 {
     decay[from..].iter().copied().fold(0.0, f64::max) / peak
 }
 
-/// Nodes at which samples now taken at `values.len()` nodes would have a relative spectral tail
-/// below `tol`, extrapolating the geometric decay seen between the last two eighths of the
-/// band (a quadrupling when no decay is visible). Never fewer than twice the current count.
+/// A larger node count for samples whose spectral tail is above `tol`: four times the count
+/// while the tail is above √tol (far from resolved), else twice. (Extrapolating the decay seen
+/// at low counts overshoots: aliasing inflates the top coefficients, and the dense solve is
+/// cubic in n, so one more cheap resolution probe costs less than a too-large count.)
 pub fn refined_count(values: &[C64], tol: f64) -> usize {
     let n = values.len();
-    let decay = Spectral::new(n).coefficient_decay(values);
-    let peak = decay.iter().copied().fold(0.0, f64::max);
-    let half = decay.len();
-    let block = |from: usize, to: usize| decay[from..to].iter().copied().fold(0.0, f64::max) / peak;
-    let (t1, t2) = (block(half / 2, 3 * half / 4), block(3 * half / 4, half));
-    let target = if t2 > 0.0 && t1 > t2 && t2 > tol {
-        // Each further eighth of the band multiplies the tail by t2/t1.
-        let blocks = ((tol / t2).ln() / (t2 / t1).ln()).ceil().max(1.0);
-        // The top quarter of the new band must start beyond the resolved wave number.
-        let resolved = half as f64 + blocks * (half as f64 / 4.0);
-        (8.0 / 3.0 * resolved).ceil() as usize
+    let factor = if spectral_tail(values) > tol.sqrt() {
+        4
     } else {
-        4 * n
+        2
     };
-    target.next_power_of_two().max(2 * n).min(MAX_NODES)
+    (factor * n).min(MAX_NODES)
 }
 
 /// Nodes needed to resolve the curve itself.

@@ -1,20 +1,22 @@
-//! Letter C: a smooth (real-analytic), non-star-shaped bent thick arc with round tips.
+//! Letter C: a smooth (entire in t), non-star-shaped bent thick arc with rounded tips.
 //!
 //! Construction, in a straight frame (x along the arm, y across it), then bent:
 //!
 //! ```text
-//! e(t) = ℓ cos t + i δ sin t                 thin ellipse, δ = h/3, ℓ = Rψ − 2h/3
-//! p(t) = e(t) − i (2h/3) e′(t)/|e′(t)|        its outward parallel curve at distance 2h/3
-//! γ(t) = center + e^{i·angle} (R + y) e^{i(π − x/R)},   x + i y = p(t)
+//! x(t) = L cos t,  y(t) = h (sin t + a sin 3t)/(1 − a),  a = 1/9,  L = R(π − opening/2)
+//! γ(t) = center + e^{i·angle} (R + y(t)) e^{i(π − x(t)/R)}
 //! ```
 //!
-//! The parallel curve of a convex analytic curve is analytic (p′ = (1 + (2h/3)κ) e′ ≠ 0), and
-//! looks like a stadium: |y| ≤ h, |x| ≤ Rψ, arm thickness between 2h (middle) and ~4h/3
-//! (near the tips), tips nearly semicircular. δ = h/3 balances uniform thickness (small δ)
-//! against uniform parametric speed (at the tips |p′| ≈ 2ℓ, in the middle ≈ ℓ).
-//! The bending map is injective for |x| < πR, |y| < R, so the C is simple when h < R and
-//! 0 < opening < 2π: its centre line is the arc of radius R from angle `angle` + opening/2 to
-//! `angle` + 2π − opening/2, the inner edge has radius R − h and the outer edge R + h.
+//! The straight shape is an ellipse whose half-thickness profile y = h·s(3 − s²)/2 (s = sin t)
+//! is flattened (a = 1/9 is the largest value keeping its maximum, h, at the middle): the arms
+//! are 2h thick in the middle and still 1.4h at 80 % of the way to a tip, which is rounded.
+//! Every factor is a trigonometric polynomial or the exponential of one, so γ is entire in t
+//! and its Fourier coefficients fall like J_k(π − opening/2): 64–128 nodes resolve the curve
+//! to rounding. (An earlier construction as a parallel curve of a thin ellipse had complex
+//! singularities near the real axis and needed 2048 nodes.) The bending map is injective for
+//! |x| < πR, |y| < R, so the C is simple when h < R and 0 < opening < 2π: its centre line is the
+//! arc of radius R from angle `angle` + opening/2 to `angle` + 2π − opening/2, the inner edge
+//! has radius R − h and the outer edge R + h (reached at the back of the C).
 
 use super::Curve;
 use super::error::{ShapeError, check_finite, check_point, check_positive};
@@ -30,11 +32,12 @@ pub struct LetterC {
     opening: f64,
     angle: f64,
     rotation: C64,
-    /// Semi-axes ℓ, δ of the straight frame's ellipse and the offset distance.
+    /// L, the half-length of the straight frame's arm (x ∈ [−L, L]).
     ell: f64,
-    delta: f64,
-    offset: f64,
 }
+
+/// The flattening coefficient a of the thickness profile (see the module documentation).
+const FLATTEN: f64 = 1.0 / 9.0;
 
 impl LetterC {
     /// A letter C.
@@ -72,7 +75,6 @@ impl LetterC {
                 half_width,
             });
         }
-        let offset = 2.0 * half_width / 3.0;
         Ok(Self {
             center,
             radius,
@@ -80,9 +82,7 @@ impl LetterC {
             opening,
             angle,
             rotation: C64::cis(angle),
-            ell: arc_half_length - offset,
-            delta: half_width / 3.0,
-            offset,
+            ell: arc_half_length,
         })
     }
 
@@ -111,23 +111,16 @@ impl LetterC {
         self.angle
     }
 
-    /// p, p′, p″ of the straight-frame parallel curve.
+    /// p, p′, p″ of the straight-frame curve p = x + i y.
     fn straight(&self, t: f64) -> [C64; 3] {
         let (sin, cos) = t.sin_cos();
-        let e = C64::new(self.ell * cos, self.delta * sin);
-        let e1 = C64::new(-self.ell * sin, self.delta * cos);
-        let (e2, e3) = (-e, -e1);
-        // s = |e′| and its derivatives; u = e′/s the unit tangent.
-        let s = e1.norm_sqr().sqrt();
-        let s1 = (e1.conj() * e2).re / s;
-        let s2 = (e2.norm_sqr() + (e1.conj() * e3).re - s1 * s1) / s;
-        let u = e1 / s;
-        let u1 = e2 / s - e1 * s1 / (s * s);
-        let u2 =
-            e3 / s - 2.0 * e2 * s1 / (s * s) - e1 * s2 / (s * s) + 2.0 * e1 * s1 * s1 / (s * s * s);
-        // The outward normal of a counter-clockwise curve is −i·u.
-        let normal = C64::new(0.0, -self.offset);
-        [e + normal * u, e1 + normal * u1, e2 + normal * u2]
+        let (sin3, cos3) = (3.0 * t).sin_cos();
+        let (l, k) = (self.ell, self.half_width / (1.0 - FLATTEN));
+        [
+            C64::new(l * cos, k * (sin + FLATTEN * sin3)),
+            C64::new(-l * sin, k * (cos + 3.0 * FLATTEN * cos3)),
+            C64::new(-l * cos, -k * (sin + 9.0 * FLATTEN * sin3)),
+        ]
     }
 }
 

@@ -1,0 +1,132 @@
+//! `conav map`: build a scene's conformal map and report on it (human summary or JSON).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use conav::conformal::{ConformalMap, KoebeError, KoebeParams, KoebeReport, MapError, NodeCount};
+use conav::scene::Scene;
+use conav::transform::BoundaryRole;
+use serde_json::{Value, json};
+
+use crate::progress::BuildProgress;
+
+#[derive(clap::Args, Debug)]
+pub struct MapArgs {
+    /// Scene file (TOML).
+    pub scene: PathBuf,
+    /// Print the report as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// Expert override: nodes per boundary (even, 8 to 4096); disables automatic refinement.
+    #[arg(long)]
+    pub nodes: Option<usize>,
+}
+
+pub fn run(args: &MapArgs) -> Result<()> {
+    let scene = load_scene(&args.scene)?;
+    let built = build_map(&scene, args.nodes);
+    match built {
+        Ok(map) => {
+            if args.json {
+                println!("{}", report_json(map.report()));
+            } else {
+                print_summary(&scene, map.report());
+            }
+            Ok(())
+        }
+        Err(MapError::Koebe(KoebeError::NoConvergence { report, tolerance })) => {
+            if args.json {
+                println!("{}", report_json(&report));
+            }
+            Err(KoebeError::NoConvergence { report, tolerance }.into())
+        }
+        Err(e) => Err(e.into()),
+    }
+}
+
+pub fn load_scene(path: &Path) -> Result<Scene> {
+    Scene::load(path).map_err(anyhow::Error::from)
+}
+
+/// Iteration parameters from the scene, with an optional command-line node override.
+pub fn params(scene: &Scene, nodes: Option<usize>) -> KoebeParams {
+    let mut params = KoebeParams::default();
+    if let Some(tol) = scene.tolerance {
+        params.tolerance = tol;
+    }
+    if let Some(n) = nodes.or(scene.nodes) {
+        params.nodes = NodeCount::Fixed(n);
+    }
+    params
+}
+
+/// Builds the map with a progress spinner on a terminal.
+pub fn build_map(scene: &Scene, nodes: Option<usize>) -> Result<ConformalMap, MapError> {
+    let mut progress = BuildProgress::new();
+    let result = ConformalMap::compute(
+        &scene.region,
+        scene.center,
+        &params(scene, nodes),
+        &mut |e| progress.observe(e),
+    );
+    progress.finish();
+    result
+}
+
+/// Builds the map, turning failures into errors that name the scene.
+pub fn build_map_for(scene: &Scene, path: &Path, nodes: Option<usize>) -> Result<ConformalMap> {
+    build_map(scene, nodes).with_context(|| format!("building the map of {}", path.display()))
+}
+
+pub fn report_json(r: &KoebeReport) -> Value {
+    json!({
+        "converged": r.converged(),
+        "termination": format!("{:?}", r.termination),
+        "sweeps": r.sweeps,
+        "change": finite_or_null(r.change()),
+        "best_change": finite_or_null(r.best_change()),
+        "history": r.history.iter().map(|&c| finite_or_null(c)).collect::<Vec<_>>(),
+        "nodes": r.nodes,
+        "center": [r.center.re, r.center.im],
+        "circularity": finite_or_null(r.max_circularity()),
+        "circularity_per_boundary": r.circularity.iter().map(|&c| finite_or_null(c)).collect::<Vec<_>>(),
+        "resolution_per_boundary": r.resolution.iter().map(|&c| finite_or_null(c)).collect::<Vec<_>>(),
+        "c_spread": finite_or_null(r.c_spread),
+        "refinements": r.refinements,
+        "build_seconds": r.build_seconds,
+        "circles": r.circles.iter().map(|d| json!({"center": [d.center.re, d.center.im], "radius": d.radius})).collect::<Vec<_>>(),
+    })
+}
+
+fn finite_or_null(x: f64) -> Value {
+    if x.is_finite() { json!(x) } else { Value::Null }
+}
+
+fn print_summary(scene: &Scene, r: &KoebeReport) {
+    println!(
+        "map built in {:.3} s: {} sweeps, final change {:.3e} ({:?})",
+        r.build_seconds,
+        r.sweeps,
+        r.change(),
+        r.termination
+    );
+    println!("centre z_c = ({}, {})", r.center.re, r.center.im);
+    println!(
+        "accuracy: boundary images within {:.2e} of their circles; Riemann–Hilbert constant spread {:.1e}",
+        r.max_circularity(),
+        r.c_spread
+    );
+    let change_list: Vec<String> = r.history.iter().map(|c| format!("{c:.2e}")).collect();
+    println!("change per sweep: {}", change_list.join(", "));
+    println!("nodes: outer {}", r.nodes[0]);
+    for (i, d) in r.circles.iter().enumerate() {
+        println!(
+            "  {:<28} nodes {:>5}  circle centre ({:+.12}, {:+.12}) radius {:.12}",
+            scene.boundary_name(BoundaryRole::Obstacle(i)).to_string(),
+            r.nodes[i + 1],
+            d.center.re,
+            d.center.im,
+            d.radius
+        );
+    }
+}
