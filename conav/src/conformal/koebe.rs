@@ -13,7 +13,7 @@
 
 use std::time::Instant;
 
-use super::barycentric::Barycentric;
+use super::compact::{BoundaryCompaction, BoundaryData, CompactMap, Resampling};
 use super::nodes::{self, MAX_NODES, NodeCount};
 use super::simply::SimpleMap;
 use super::spectral::Spectral;
@@ -168,11 +168,15 @@ pub enum Progress<'a> {
 /// sums), and [`ComposedMap::eval`], one barycentric Cauchy sum over all original boundary
 /// nodes with T's final boundary values and the chain-rule boundary values of T′ — the Cauchy
 /// formula of the multiply connected domain, accurate to rounding up to the boundaries and
-/// (M+1)·n operations per point. Neither checks where the point is.
+/// (M+1)·n operations per point ([`CompactMap`]; [`ComposedMap::resample`] may keep a subgrid
+/// of the nodes). Neither checks where the point is.
+///
+/// A map loaded from a file ([`ComposedMap::from_boundary_data`]) has only the compact
+/// evaluator: [`ComposedMap::has_composition`] is false and `eval_composed` panics.
 #[derive(Clone, Debug)]
 pub struct ComposedMap {
     maps: Vec<SimpleMap>,
-    compact: Barycentric,
+    compact: CompactMap,
     rotation: C64,
     /// Original boundary nodes and their final images, per boundary (outer first).
     boundary_nodes: Vec<Vec<C64>>,
@@ -273,7 +277,14 @@ impl ComposedMap {
     }
 
     /// (T(z), T′(z)) by composing every map of the iteration (the reference evaluator).
+    ///
+    /// Panics for a map without its composition (loaded from a file, see
+    /// [`ComposedMap::has_composition`]).
     pub fn eval_composed(&self, z: C64) -> (C64, C64) {
+        assert!(
+            self.has_composition(),
+            "eval_composed: this map has no composition (it was loaded from a file); use eval"
+        );
         let mut w = z;
         let mut dw = C64::new(1.0, 0.0);
         for map in &self.maps {
@@ -286,6 +297,68 @@ impl ComposedMap {
 
     pub fn report(&self) -> &KoebeReport {
         &self.report
+    }
+
+    /// Whether the composition of the iteration's maps is available (false for a loaded map).
+    pub fn has_composition(&self) -> bool {
+        !self.maps.is_empty()
+    }
+
+    /// The compact evaluator behind [`ComposedMap::eval`].
+    pub fn compact(&self) -> &CompactMap {
+        &self.compact
+    }
+
+    /// The final boundary data at the build's resolution.
+    pub fn boundary_data(&self) -> BoundaryData<'_> {
+        BoundaryData {
+            nodes: &self.boundary_nodes,
+            tangents: &self.boundary_tangents,
+            images: &self.boundary_images,
+            derivs: &self.boundary_derivs,
+        }
+    }
+
+    /// Rebuilds the compact evaluator from a subgrid of the nodes chosen by `resampling`
+    /// ([`Resampling::Off`]: every node) and says what was kept.
+    pub fn resample(&mut self, resampling: Resampling) -> Vec<BoundaryCompaction> {
+        let (compact, plan) = CompactMap::resampled(self.boundary_data(), resampling);
+        self.compact = compact;
+        plan
+    }
+
+    /// Rebuilds the compact evaluator keeping every `strides[b]`-th node of boundary b.
+    pub fn set_strides(&mut self, strides: &[usize]) {
+        self.compact = CompactMap::new(self.boundary_data(), strides);
+    }
+
+    /// A map from its final boundary data alone (as saved): only the compact evaluator, no
+    /// composition. Panics on inconsistent lengths or strides (validate first).
+    pub fn from_boundary_data(
+        nodes: Vec<Vec<C64>>,
+        tangents: Vec<Vec<C64>>,
+        images: Vec<Vec<C64>>,
+        derivs: Vec<Vec<C64>>,
+        strides: &[usize],
+        report: KoebeReport,
+    ) -> ComposedMap {
+        let data = BoundaryData {
+            nodes: &nodes,
+            tangents: &tangents,
+            images: &images,
+            derivs: &derivs,
+        };
+        let compact = CompactMap::new(data, strides);
+        ComposedMap {
+            maps: Vec::new(),
+            compact,
+            rotation: C64::new(1.0, 0.0),
+            boundary_nodes: nodes,
+            boundary_tangents: tangents,
+            boundary_images: images,
+            boundary_derivs: derivs,
+            report,
+        }
     }
 
     /// The simply connected maps in the order they are applied.
@@ -535,17 +608,17 @@ fn iterate(
         refinements: 0,
         build_seconds: 0.0,
     };
-    let cat = |v: &[Vec<C64>]| v.iter().flatten().copied().collect::<Vec<C64>>();
-    // Trapezoidal weights h_b·η′ with h_b = 2π/n_b: boundaries with different node counts must
-    // be weighted by their own spacing for the sum to be the domain's Cauchy integral.
-    let weights: Vec<C64> = tangents
-        .iter()
-        .flat_map(|t| {
-            let h = 1.0 / t.len() as f64;
-            t.iter().map(move |d| d * h)
-        })
-        .collect();
-    let compact = Barycentric::new(cat(&z0), weights, cat(&images), cat(&derivs));
+    // Every node; the trapezoidal weights h_b·η′ with h_b = 2π/n_b are formed by CompactMap
+    // (boundaries with different node counts must be weighted by their own spacing).
+    let compact = CompactMap::new(
+        BoundaryData {
+            nodes: &z0,
+            tangents: &tangents,
+            images: &images,
+            derivs: &derivs,
+        },
+        &vec![1; m + 1],
+    );
     Ok(Built::Map(ComposedMap {
         maps,
         compact,

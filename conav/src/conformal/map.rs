@@ -2,6 +2,9 @@
 //! Koebe iteration's result plus the geometry that tells where a point is, behind the
 //! [`Transformation`] interface.
 
+use super::agreement::{self, Agreement, AgreementParams, CompactReport};
+use super::compact::Resampling;
+use super::inverse::{self, InverseError, InverseParams, InverseValue};
 use super::koebe::{ComposedMap, Domain, KoebeError, KoebeParams, KoebeReport, Progress};
 use crate::C64;
 use crate::geometry::{Curve, Region};
@@ -14,6 +17,11 @@ pub enum MapError {
     CenterOutside { center: C64, location: Location },
     #[error(transparent)]
     Koebe(#[from] KoebeError),
+    #[error(
+        "the compact evaluator disagrees with the composition by {value:.3e} (T′ relative {deriv:.3e}) near ({x}, {y}); the boundaries are probably under-resolved: try more nodes",
+        value = .agreement.value(), deriv = .agreement.deriv(), x = .agreement.worst_point.re, y = .agreement.worst_point.im
+    )]
+    CompactMismatch { agreement: Box<Agreement> },
 }
 
 /// T: workspace → sphere world, with T(z_c) = 0 and T′(z_c) > 0.
@@ -22,6 +30,7 @@ pub struct ConformalMap {
     region: Region,
     composed: ComposedMap,
     sphere_world: SphereWorld,
+    compact_report: CompactReport,
 }
 
 impl ConformalMap {
@@ -45,15 +54,82 @@ impl ConformalMap {
             obstacle_points: (0..m).map(|i| region.interior_point(i)).collect(),
             center,
         };
-        let composed = ComposedMap::compute(&domain, params, observer)?;
+        let mut composed = ComposedMap::compute(&domain, params, observer)?;
+        // Resample the compact evaluator and check it against the composition (falling back
+        // to every node if resampling lost accuracy).
+        let compact_report = agreement::resample_checked(
+            region,
+            &mut composed,
+            Resampling::default(),
+            &AgreementParams::default(),
+        )
+        .map_err(|agreement| MapError::CompactMismatch { agreement })?;
+        Ok(ConformalMap::from_parts(region.clone(), composed, compact_report))
+    }
+
+    /// A map from its parts (the region must be the one `composed` was built for).
+    pub(super) fn from_parts(
+        region: Region,
+        composed: ComposedMap,
+        compact_report: CompactReport,
+    ) -> ConformalMap {
         let sphere_world = SphereWorld {
             obstacles: composed.report().circles.clone(),
         };
-        Ok(ConformalMap {
-            region: region.clone(),
+        ConformalMap {
+            region,
             composed,
             sphere_world,
+            compact_report,
+        }
+    }
+
+    /// What the build found about its compact evaluator: nodes kept per boundary and the
+    /// agreement with the composition.
+    pub fn compact_report(&self) -> &CompactReport {
+        &self.compact_report
+    }
+
+    /// Measures the agreement of the compact evaluator with the composition on the sample of
+    /// `params` (see [`super::agreement`]); `None` for a map without its composition (loaded).
+    pub fn compact_agreement(&self, params: &AgreementParams) -> Option<Agreement> {
+        self.composed.has_composition().then(|| {
+            agreement::measure(
+                &self.composed,
+                &agreement::sample(&self.region, &self.composed, params),
+            )
         })
+    }
+
+    /// T⁻¹(w) and (T⁻¹)′(w) for w in the closed sphere world, accurate to about
+    /// 1e-14/|T′(z)| (see [`super::inverse`]); an error for any other point, and never a
+    /// point outside the workspace.
+    pub fn eval_inverse(&self, w: C64) -> Result<InverseValue, InverseError> {
+        self.eval_inverse_with(w, &InverseParams::default())
+    }
+
+    /// [`ConformalMap::eval_inverse`] with explicit parameters.
+    pub fn eval_inverse_with(
+        &self,
+        w: C64,
+        params: &InverseParams,
+    ) -> Result<InverseValue, InverseError> {
+        inverse::invert(
+            self.composed.compact(),
+            &self.sphere_world,
+            &self.region,
+            w,
+            params,
+        )
+    }
+
+    /// [`ConformalMap::eval_inverse`] at many points, in parallel; `out[i]` answers `ws[i]`.
+    pub fn eval_inverse_batch(&self, ws: &[C64]) -> Vec<Result<InverseValue, InverseError>> {
+        use rayon::prelude::*;
+        ws.par_iter()
+            .with_min_len(256)
+            .map(|&w| self.eval_inverse(w))
+            .collect()
     }
 
     pub fn report(&self) -> &KoebeReport {
@@ -98,9 +174,21 @@ impl Transformation for ConformalMap {
         if !(z.re.is_finite() && z.im.is_finite()) {
             return Err(EvalError::NotFinite { point: z });
         }
+        // The Cauchy sum proves most points inside for free (see cauchy::CERTIFY_SPACINGS);
+        // only points near a boundary, or outside, need the exact point location.
+        let at = self.composed.compact().eval_located(z);
+        if at.certainly_inside() {
+            return Ok(MapValue {
+                w: at.value,
+                dw: at.deriv,
+            });
+        }
         match self.region.locate(z) {
             Location::Outside(boundary) => Err(EvalError::OutsideWorkspace { point: z, boundary }),
-            _ => Ok(self.eval_unchecked(z)),
+            _ => Ok(MapValue {
+                w: at.value,
+                dw: at.deriv,
+            }),
         }
     }
 

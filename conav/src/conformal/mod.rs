@@ -2,13 +2,21 @@
 //!
 //! * [`spectral`] — FFT conjugation and differentiation of periodic samples.
 //! * [`neumann`] — Neumann-kernel Nyström discretisation and the Riemann–Hilbert solve.
+//! * [`agreement`] — the build's check of its compact evaluator against the composition.
 //! * [`barycentric`] — barycentric Cauchy formulas for values off the boundary.
+//! * [`cauchy`] — the same formula laid out for SIMD (the hot loop of every evaluation).
+//! * [`compact`] — T, T′ and a guess of T⁻¹ from the final boundary data (resampled).
 //! * [`simply`] — interior and exterior maps of one Jordan curve.
 //! * [`nodes`] — how many nodes each boundary gets.
+//! * [`inverse`] — T⁻¹ by Newton's method from a w-plane Cauchy guess.
 //! * [`koebe`] — the Koebe-type iteration composing simply connected maps (sweep and driver).
 //! * [`map`] — [`ConformalMap`]: the result on a validated region, behind `Transformation`.
 
+pub mod agreement;
 pub mod barycentric;
+pub mod cauchy;
+pub mod compact;
+pub mod inverse;
 pub mod koebe;
 pub mod map;
 pub mod neumann;
@@ -16,6 +24,9 @@ pub mod nodes;
 pub mod simply;
 pub mod spectral;
 
+pub use agreement::{Agreement, AgreementParams, CompactReport};
+pub use compact::{BoundaryCompaction, CompactMap, Resampling};
+pub use inverse::{InverseError, InverseParams, InverseValue};
 pub use koebe::{ComposedMap, Domain, KoebeError, KoebeParams, KoebeReport, Progress, Termination};
 pub use map::{ConformalMap, MapError};
 pub use nodes::NodeCount;

@@ -1,0 +1,262 @@
+//! [`CauchySum`]: the barycentric Cauchy formula of [`super::barycentric`] laid out for SIMD —
+//! the hot loop of every map evaluation.
+//!
+//! ```text
+//! c_j = 1/(η_j − z),   F(z) ≈ Σ_j (w_j F_j) c_j / Σ_j w_j c_j,   F′(z) ≈ Σ_j (w_j F′_j) c_j / Σ_j w_j c_j
+//! ```
+//!
+//! The products w_j F_j and w_j F′_j are formed once. Nodes are stored in blocks of [`LANES`]
+//! (structure of arrays inside a block), each lane with its own accumulators, and the lanes
+//! are added in a fixed order at the end. The summation order is therefore fixed by the data,
+//! not by the instruction set: the AVX2 path (chosen at run time on x86-64) and the portable
+//! path give bit-identical results, and no operation is fused (Rust never contracts a·b + c).
+//! The last block is padded with far-away nodes of weight zero, which add exact zeros.
+//!
+//! The same pass yields two location indicators for free: the denominator divided by 2πi (the
+//! trapezoidal winding number of the boundary around z: ≈ 1 inside the domain, ≈ 0 outside,
+//! both to ~e^{−2π d} at d local node spacings from the boundary) and the closeness
+//! max_j |w_j|/|η_j − z|, the inverse distance to the nearest node in units of its local
+//! spacing |w_j| = |η′_j|·h_b.
+
+use crate::C64;
+
+/// Nodes per block: one AVX-512 register, two AVX2 registers, four SSE2 registers.
+pub const LANES: usize = 8;
+
+/// Coordinate of the padding nodes: far from any workspace, and its square is finite.
+const PAD: f64 = 1e100;
+
+#[derive(Clone, Copy, Debug, Default)]
+#[repr(C, align(64))]
+struct Block {
+    x: [f64; LANES],
+    y: [f64; LANES],
+    wr: [f64; LANES],
+    wi: [f64; LANES],
+    fr: [f64; LANES],
+    fi: [f64; LANES],
+    dr: [f64; LANES],
+    di: [f64; LANES],
+    /// |w_j|², for the closeness.
+    ww: [f64; LANES],
+}
+
+/// Which loop the running CPU gets.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kernel {
+    Portable,
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+}
+
+/// A holomorphic function and its derivative from boundary nodes, weights η′(s_j)·h_b, values
+/// F(η_j) and derivatives F′(η_j) (see the module documentation).
+#[derive(Clone, Debug)]
+pub struct CauchySum {
+    blocks: Vec<Block>,
+    len: usize,
+    kernel: Kernel,
+}
+
+/// The three sums at one point: Σ w c, Σ wF c, Σ wF′ c, and max_j |w_j|²|c_j|².
+struct Sums {
+    den: C64,
+    f: C64,
+    d: C64,
+    close2: f64,
+}
+
+/// F, F′ and the location indicators at one point (see the module documentation).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CauchyValue {
+    pub value: C64,
+    pub deriv: C64,
+    /// Σ w_j/(η_j − z) / 2πi: the discrete winding number of the boundary around z.
+    pub winding: C64,
+    /// max_j |w_j|/|η_j − z|: above 1 within one local node spacing of a node.
+    pub closeness: f64,
+}
+
+/// A point at least this many local node spacings from every node, with a winding number
+/// within [`CERTIFY_WINDING`] of 1, is inside the domain (the trapezoidal winding number is
+/// then within ~e^{−2π·2.5} ≈ 2e-7 of the true one, 1 inside and 0 outside).
+pub const CERTIFY_SPACINGS: f64 = 3.0;
+/// See [`CERTIFY_SPACINGS`].
+pub const CERTIFY_WINDING: f64 = 1e-3;
+
+impl CauchyValue {
+    /// Whether the indicators prove that the point is inside the domain (false: unknown —
+    /// near a boundary, or outside).
+    #[inline]
+    pub fn certainly_inside(&self) -> bool {
+        self.closeness * CERTIFY_SPACINGS <= 1.0
+            && (self.winding - 1.0).norm() <= CERTIFY_WINDING
+    }
+}
+
+impl CauchySum {
+    /// From `nodes` η_j, `weights` (trapezoidal, η′(s_j)·2π/n_b), `values` F(η_j) and
+    /// `derivs` F′(η_j), all of one length.
+    pub fn new(nodes: &[C64], weights: &[C64], values: &[C64], derivs: &[C64]) -> Self {
+        let n = nodes.len();
+        assert!(
+            weights.len() == n && values.len() == n && derivs.len() == n,
+            "lengths: nodes {n}, weights {}, values {}, derivs {}",
+            weights.len(),
+            values.len(),
+            derivs.len()
+        );
+        let mut blocks = vec![
+            Block {
+                x: [PAD; LANES],
+                y: [PAD; LANES],
+                ..Block::default()
+            };
+            n.div_ceil(LANES)
+        ];
+        for j in 0..n {
+            let (b, l) = (&mut blocks[j / LANES], j % LANES);
+            let (w, f, d) = (weights[j], weights[j] * values[j], weights[j] * derivs[j]);
+            b.x[l] = nodes[j].re;
+            b.y[l] = nodes[j].im;
+            b.wr[l] = w.re;
+            b.wi[l] = w.im;
+            b.fr[l] = f.re;
+            b.fi[l] = f.im;
+            b.dr[l] = d.re;
+            b.di[l] = d.im;
+            b.ww[l] = w.norm_sqr();
+        }
+        CauchySum {
+            blocks,
+            len: n,
+            kernel: detect(),
+        }
+    }
+
+    /// Number of nodes (without padding).
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// (F(z), F′(z)) for z in the closed domain. At a node (where 1/(η_j − z) overflows) the
+    /// node's own values.
+    #[inline]
+    pub fn eval(&self, z: C64) -> (C64, C64) {
+        let s = self.sums(z);
+        if !(s.den.re.is_finite() && s.den.im.is_finite()) {
+            return self.at_nearest_node(z);
+        }
+        (s.f / s.den, s.d / s.den)
+    }
+
+    /// (F(z), F′(z)) with the location indicators of the same pass.
+    #[inline]
+    pub fn eval_located(&self, z: C64) -> CauchyValue {
+        let s = self.sums(z);
+        let winding = s.den / C64::new(0.0, std::f64::consts::TAU);
+        let closeness = s.close2.sqrt();
+        if !(s.den.re.is_finite() && s.den.im.is_finite()) {
+            let (value, deriv) = self.at_nearest_node(z);
+            return CauchyValue {
+                value,
+                deriv,
+                winding,
+                closeness: f64::INFINITY,
+            };
+        }
+        CauchyValue {
+            value: s.f / s.den,
+            deriv: s.d / s.den,
+            winding,
+            closeness,
+        }
+    }
+
+    /// The nodes η_j, in order.
+    pub fn nodes(&self) -> impl Iterator<Item = C64> + '_ {
+        self.blocks
+            .iter()
+            .flat_map(|b| (0..LANES).map(move |l| C64::new(b.x[l], b.y[l])))
+            .take(self.len)
+    }
+
+    #[inline]
+    fn sums(&self, z: C64) -> Sums {
+        match self.kernel {
+            Kernel::Portable => sums(&self.blocks, z),
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `Kernel::Avx2` is only chosen after `is_x86_feature_detected!("avx2")`.
+            Kernel::Avx2 => unsafe { sums_avx2(&self.blocks, z) },
+        }
+    }
+
+    #[cold]
+    fn at_nearest_node(&self, z: C64) -> (C64, C64) {
+        if !(z.re.is_finite() && z.im.is_finite()) {
+            let nan = C64::new(f64::NAN, f64::NAN);
+            return (nan, nan);
+        }
+        let mut best = (f64::INFINITY, 0, 0);
+        for (bi, b) in self.blocks.iter().enumerate() {
+            for l in 0..LANES {
+                let d = (b.x[l] - z.re).hypot(b.y[l] - z.im);
+                if d < best.0 && bi * LANES + l < self.len {
+                    best = (d, bi, l);
+                }
+            }
+        }
+        let (b, l) = (&self.blocks[best.1], best.2);
+        let w = C64::new(b.wr[l], b.wi[l]);
+        (C64::new(b.fr[l], b.fi[l]) / w, C64::new(b.dr[l], b.di[l]) / w)
+    }
+}
+
+fn detect() -> Kernel {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        return Kernel::Avx2;
+    }
+    Kernel::Portable
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn sums_avx2(blocks: &[Block], z: C64) -> Sums {
+    sums(blocks, z)
+}
+
+/// The loop; `inline(always)` so that each caller compiles it for its own instruction set.
+#[inline(always)]
+fn sums(blocks: &[Block], z: C64) -> Sums {
+    let mut acc = [[0.0f64; LANES]; 6];
+    let mut close2 = [0.0f64; LANES];
+    for b in blocks {
+        for l in 0..LANES {
+            let ex = b.x[l] - z.re;
+            let ey = b.y[l] - z.im;
+            let inv = 1.0 / (ex * ex + ey * ey);
+            // c = 1/(η − z) = conj(η − z)/|η − z|²
+            let cr = ex * inv;
+            let ci = -(ey * inv);
+            acc[0][l] += b.wr[l] * cr - b.wi[l] * ci;
+            acc[1][l] += b.wr[l] * ci + b.wi[l] * cr;
+            acc[2][l] += b.fr[l] * cr - b.fi[l] * ci;
+            acc[3][l] += b.fr[l] * ci + b.fi[l] * cr;
+            acc[4][l] += b.dr[l] * cr - b.di[l] * ci;
+            acc[5][l] += b.dr[l] * ci + b.di[l] * cr;
+            close2[l] = close2[l].max(b.ww[l] * inv);
+        }
+    }
+    let total = |a: &[f64; LANES]| a.iter().fold(0.0, |s, v| s + v);
+    Sums {
+        den: C64::new(total(&acc[0]), total(&acc[1])),
+        f: C64::new(total(&acc[2]), total(&acc[3])),
+        d: C64::new(total(&acc[4]), total(&acc[5])),
+        close2: close2.iter().fold(0.0, |m, &v| m.max(v)),
+    }
+}
