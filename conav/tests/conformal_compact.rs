@@ -54,8 +54,14 @@ fn unequal_node_counts_on_a_domain_without_extension() {
     }
     println!("nodes {nodes:?}: T err {err:.2e}, T' rel err {err_d:.2e}, vs composed {diff:.2e}");
     assert!(err < 1e-12, "compact T err {err:.2e} (nodes {nodes:?})");
-    assert!(err_d < 1e-9, "compact T' rel err {err_d:.2e} (nodes {nodes:?})");
-    assert!(diff < 1e-12, "compact vs composed {diff:.2e} (nodes {nodes:?})");
+    assert!(
+        err_d < 1e-9,
+        "compact T' rel err {err_d:.2e} (nodes {nodes:?})"
+    );
+    assert!(
+        diff < 1e-12,
+        "compact vs composed {diff:.2e} (nodes {nodes:?})"
+    );
 }
 
 fn letter_c_scene() -> conav::geometry::Region {
@@ -67,8 +73,16 @@ fn letter_c_scene() -> conav::geometry::Region {
             polar::Polar::new(
                 C64::new(0.55, -0.45),
                 &[
-                    polar::RadiusTerm { k: 0, a: 0.2, b: 0.0 },
-                    polar::RadiusTerm { k: 5, a: 0.03, b: 0.0 },
+                    polar::RadiusTerm {
+                        k: 0,
+                        a: 0.2,
+                        b: 0.0,
+                    },
+                    polar::RadiusTerm {
+                        k: 5,
+                        a: 0.03,
+                        b: 0.0,
+                    },
                 ],
             )
             .unwrap(),
@@ -92,7 +106,10 @@ fn compact_agrees_with_the_composition_everywhere() {
     let mut maps: Vec<(String, ConformalMap)> = vec![
         (
             "quadratic, 4 grid holes".into(),
-            build(&ExactRegion::new(ExactMap::Quadratic(C64::new(0.2, 0.1)), grid_holes(4))),
+            build(&ExactRegion::new(
+                ExactMap::Quadratic(C64::new(0.2, 0.1)),
+                grid_holes(4),
+            )),
         ),
         ("pole sum, 4 holes".into(), build(&pole_sum(4))),
         ("pole sum, 6 holes".into(), build(&pole_sum(6))),
@@ -100,14 +117,28 @@ fn compact_agrees_with_the_composition_everywhere() {
     let region = letter_c_scene();
     maps.push((
         "letter C scene".into(),
-        ConformalMap::compute(&region, Some(C64::new(0.3, 0.6)), &KoebeParams::default(), &mut |_| {})
-            .expect("scene maps"),
+        ConformalMap::compute(
+            &region,
+            Some(C64::new(0.3, 0.6)),
+            &KoebeParams::default(),
+            &mut |_| {},
+        )
+        .expect("scene maps"),
     ));
     for (label, map) in &maps {
         let report = map.compact_report();
-        let own = report.agreement.as_ref().expect("a built map measures itself");
-        let dense = map.compact_agreement(&dense()).expect("composition available");
-        let kept: Vec<(usize, usize)> = report.boundaries.iter().map(|b| (b.built, b.kept)).collect();
+        let own = report
+            .agreement
+            .as_ref()
+            .expect("a built map measures itself");
+        let dense = map
+            .compact_agreement(&dense())
+            .expect("composition available");
+        let kept: Vec<(usize, usize)> = report
+            .boundaries
+            .iter()
+            .map(|b| (b.built, b.kept))
+            .collect();
         println!(
             "{label}: nodes (built, kept) {kept:?}, fallback {}; own check {} points: T {:.2e}, T' {:.2e}; dense {} points: T {:.2e}, T' {:.2e}",
             report.fallback.is_some(),
@@ -121,9 +152,22 @@ fn compact_agrees_with_the_composition_everywhere() {
         for band in &dense.bands {
             assert!(band.points > 0, "{label}: empty band {:?}", band.band);
         }
-        assert!(own.value() < 1e-12, "{label}: own check T {:.2e}", own.value());
-        assert!(dense.value() < 1e-10, "{label}: dense T {:.2e} at {}", dense.value(), dense.worst_point);
-        assert!(dense.deriv() < 1e-8, "{label}: dense T' rel {:.2e}", dense.deriv());
+        assert!(
+            own.value() < 1e-12,
+            "{label}: own check T {:.2e}",
+            own.value()
+        );
+        assert!(
+            dense.value() < 1e-10,
+            "{label}: dense T {:.2e} at {}",
+            dense.value(),
+            dense.worst_point
+        );
+        assert!(
+            dense.deriv() < 1e-8,
+            "{label}: dense T' rel {:.2e}",
+            dense.deriv()
+        );
         if let Some(f) = &report.fallback {
             assert!(
                 f.value() > 1e-12 || f.deriv() > 1e-10,

@@ -115,7 +115,9 @@ fn round_trip_near_every_workspace_boundary() {
                 }
             }
         }
-        println!("{label}: {count} round trips within 1e-2…1e-6 of the boundaries: err {err:.2e}, |dz·T′ − 1| {err_d:.2e}");
+        println!(
+            "{label}: {count} round trips within 1e-2…1e-6 of the boundaries: err {err:.2e}, |dz·T′ − 1| {err_d:.2e}"
+        );
         assert!(err < 1e-10, "{label}: round-trip err {err:.2e}");
         assert!(err_d < 1e-10, "{label}: |dz·T′ − 1| = {err_d:.2e}");
     }
@@ -147,7 +149,10 @@ fn round_trip_in_a_letter_c_scene() {
     let mut k = 0u32;
     while pts.len() < 400 {
         k += 1;
-        let (u, v) = ((f64::from(k) * 0.618_033_988_7).fract(), (f64::from(k) * 0.754_877_666_2).fract());
+        let (u, v) = (
+            (f64::from(k) * 0.618_033_988_7).fract(),
+            (f64::from(k) * 0.754_877_666_2).fract(),
+        );
         let z = C64::new(
             bbox.min.re + u * (bbox.max.re - bbox.min.re),
             bbox.min.im + v * (bbox.max.im - bbox.min.im),
@@ -158,7 +163,10 @@ fn round_trip_in_a_letter_c_scene() {
     }
     // In the cavity of the C, and close to every boundary.
     for j in 0..40 {
-        pts.push(C64::new(-0.45, -0.45) + C64::from_polar(0.2 * (j as f64 / 40.0), 0.3 + 0.05 * j as f64));
+        pts.push(
+            C64::new(-0.45, -0.45)
+                + C64::from_polar(0.2 * (j as f64 / 40.0), 0.3 + 0.05 * j as f64),
+        );
     }
     for curve in region.boundaries() {
         for k in 0..100 {
@@ -191,13 +199,18 @@ fn points_outside_the_sphere_world_are_errors() {
     let (_, ex) = exact_domains().swap_remove(0);
     let map = build(&ex);
     let outside = |w: C64| match map.eval_inverse(w) {
-        Err(InverseError::OutsideSphereWorld { boundary, excess, .. }) => (boundary, excess),
+        Err(InverseError::OutsideSphereWorld {
+            boundary, excess, ..
+        }) => (boundary, excess),
         other => panic!("w = {w}: expected OutsideSphereWorld, got {other:?}"),
     };
     let (b, excess) = outside(C64::new(0.6, 0.8) * 1.01);
     assert_eq!(b, BoundaryRole::Outer);
     assert!((excess - 0.01).abs() < 1e-12, "excess {excess:.3e}");
-    let msg = map.eval_inverse(C64::new(0.0, 1.5)).unwrap_err().to_string();
+    let msg = map
+        .eval_inverse(C64::new(0.0, 1.5))
+        .unwrap_err()
+        .to_string();
     assert!(msg.contains("beyond the unit circle"), "{msg}");
     for (k, disk) in map.circles().iter().enumerate() {
         let (b, _) = outside(disk.center);
@@ -220,7 +233,10 @@ fn points_outside_the_sphere_world_are_errors() {
     let w = disk.center + disk.radius * C64::from_polar(1.0, 2.0);
     let v = map.eval_inverse(w).expect("on the circle");
     let distance = ex.region.distance(BoundaryRole::Obstacle(1), v.z);
-    assert!(distance < 1e-10, "T⁻¹ of a circle point is {distance:.2e} from the boundary");
+    assert!(
+        distance < 1e-10,
+        "T⁻¹ of a circle point is {distance:.2e} from the boundary"
+    );
 }
 
 #[test]
@@ -232,8 +248,17 @@ fn no_convergence_is_an_error_with_the_residual() {
         max_iterations: 0,
     };
     match map.eval_inverse_with(C64::new(0.1, 0.2), &params) {
-        Err(e @ InverseError::NoConvergence { residual, iterations: 0, .. }) => {
-            assert!(residual > 0.0 && residual < 1e-10, "residual {residual:.2e}");
+        Err(
+            e @ InverseError::NoConvergence {
+                residual,
+                iterations: 0,
+                ..
+            },
+        ) => {
+            assert!(
+                residual > 0.0 && residual < 1e-10,
+                "residual {residual:.2e}"
+            );
             assert!(e.to_string().contains("did not converge"), "{e}");
         }
         other => panic!("expected NoConvergence, got {other:?}"),

@@ -83,7 +83,11 @@ impl Agreement {
 }
 
 /// The deterministic sample of the module documentation for `map` on `region`, by band.
-pub fn sample(region: &Region, map: &ComposedMap, params: &AgreementParams) -> Vec<(Band, Vec<C64>)> {
+pub fn sample(
+    region: &Region,
+    map: &ComposedMap,
+    params: &AgreementParams,
+) -> Vec<(Band, Vec<C64>)> {
     let mut out = Vec::new();
     let bbox = region.bounding_box();
     // Candidates in rounds of twice the missing count (point location is the cost here).
@@ -250,7 +254,9 @@ pub fn resample_checked(
     let resampled = boundaries.iter().any(|b| b.kept < b.built);
     let mut agreement = measure(map, &sample(region, map, params));
     let mut fallback = None;
-    if resampled && (agreement.value() > RESAMPLED_VALUE_TOL || agreement.deriv() > RESAMPLED_DERIV_TOL) {
+    if resampled
+        && (agreement.value() > RESAMPLED_VALUE_TOL || agreement.deriv() > RESAMPLED_DERIV_TOL)
+    {
         boundaries = map.resample(Resampling::Off);
         fallback = Some(std::mem::replace(
             &mut agreement,

@@ -89,8 +89,7 @@ impl CauchyValue {
     /// near a boundary, or outside).
     #[inline]
     pub fn certainly_inside(&self) -> bool {
-        self.closeness * CERTIFY_SPACINGS <= 1.0
-            && (self.winding - 1.0).norm() <= CERTIFY_WINDING
+        self.closeness * CERTIFY_SPACINGS <= 1.0 && (self.winding - 1.0).norm() <= CERTIFY_WINDING
     }
 }
 
@@ -212,7 +211,10 @@ impl CauchySum {
         }
         let (b, l) = (&self.blocks[best.1], best.2);
         let w = C64::new(b.wr[l], b.wi[l]);
-        (C64::new(b.fr[l], b.fi[l]) / w, C64::new(b.dr[l], b.di[l]) / w)
+        (
+            C64::new(b.fr[l], b.fi[l]) / w,
+            C64::new(b.dr[l], b.di[l]) / w,
+        )
     }
 }
 

@@ -149,7 +149,10 @@ impl CompactMap {
     }
 
     /// Chooses the strides by the spectral rule of the module documentation and builds.
-    pub fn resampled(data: BoundaryData<'_>, resampling: Resampling) -> (Self, Vec<BoundaryCompaction>) {
+    pub fn resampled(
+        data: BoundaryData<'_>,
+        resampling: Resampling,
+    ) -> (Self, Vec<BoundaryCompaction>) {
         data.check();
         let plan = compaction(data, resampling);
         let strides: Vec<usize> = plan.iter().map(|c| c.built / c.kept).collect();

@@ -176,7 +176,11 @@ pub fn invert(
     }
     if !at.certainly_inside() {
         if let Location::Outside(boundary) = region.locate(z) {
-            return Err(InverseError::LeftWorkspace { point: w, z, boundary });
+            return Err(InverseError::LeftWorkspace {
+                point: w,
+                z,
+                boundary,
+            });
         }
     }
     Ok(InverseValue {

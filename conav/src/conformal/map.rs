@@ -64,7 +64,11 @@ impl ConformalMap {
             &AgreementParams::default(),
         )
         .map_err(|agreement| MapError::CompactMismatch { agreement })?;
-        Ok(ConformalMap::from_parts(region.clone(), composed, compact_report))
+        Ok(ConformalMap::from_parts(
+            region.clone(),
+            composed,
+            compact_report,
+        ))
     }
 
     /// A map from its parts (the region must be the one `composed` was built for).

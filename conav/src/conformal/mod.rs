@@ -8,19 +8,23 @@
 //! * [`compact`] — T, T′ and a guess of T⁻¹ from the final boundary data (resampled).
 //! * [`simply`] — interior and exterior maps of one Jordan curve.
 //! * [`nodes`] — how many nodes each boundary gets.
+//! * [`fingerprint`] — a hash and samples of a region's geometry, for saved maps.
 //! * [`inverse`] — T⁻¹ by Newton's method from a w-plane Cauchy guess.
 //! * [`koebe`] — the Koebe-type iteration composing simply connected maps (sweep and driver).
+//! * [`saved`] — saving and loading maps (versioned JSON with fingerprint and checksum).
 //! * [`map`] — [`ConformalMap`]: the result on a validated region, behind `Transformation`.
 
 pub mod agreement;
 pub mod barycentric;
 pub mod cauchy;
 pub mod compact;
+pub mod fingerprint;
 pub mod inverse;
 pub mod koebe;
 pub mod map;
 pub mod neumann;
 pub mod nodes;
+pub mod saved;
 pub mod simply;
 pub mod spectral;
 
@@ -30,3 +34,4 @@ pub use inverse::{InverseError, InverseParams, InverseValue};
 pub use koebe::{ComposedMap, Domain, KoebeError, KoebeParams, KoebeReport, Progress, Termination};
 pub use map::{ConformalMap, MapError};
 pub use nodes::NodeCount;
+pub use saved::{LoadError, SaveError};

@@ -19,7 +19,10 @@ use conav::geometry::{Fourier, FourierTerm, Region, Shape};
 #[derive(Clone, Debug)]
 pub enum ExactMap {
     Quadratic(C64),
-    PoleSum { unit: C64, terms: Vec<(C64, f64, C64)> },
+    PoleSum {
+        unit: C64,
+        terms: Vec<(C64, f64, C64)>,
+    },
 }
 
 /// Truncation of the geometric series in the boundary coefficients.
@@ -49,7 +52,10 @@ impl ExactMap {
         match self {
             ExactMap::Quadratic(a) => w + a * w * w,
             ExactMap::PoleSum { unit, terms } => {
-                unit * (w + terms.iter().map(|&(c, r, e)| e * r * r / (w - c)).sum::<C64>())
+                unit * (w + terms
+                    .iter()
+                    .map(|&(c, r, e)| e * r * r / (w - c))
+                    .sum::<C64>())
             }
         }
     }
@@ -114,7 +120,9 @@ impl ExactMap {
                 }
             }
         }
-        coef.into_iter().map(|(k, c)| FourierTerm { k, c }).collect()
+        coef.into_iter()
+            .map(|(k, c)| FourierTerm { k, c })
+            .collect()
     }
 }
 
@@ -165,7 +173,10 @@ impl ExactRegion {
         }
         for &d in distances {
             for k in 0..per_circle {
-                let e = C64::from_polar(1.0, (k as f64 + 0.37) * std::f64::consts::TAU / per_circle as f64);
+                let e = C64::from_polar(
+                    1.0,
+                    (k as f64 + 0.37) * std::f64::consts::TAU / per_circle as f64,
+                );
                 pts.push((1.0 - d) * e);
                 for &(c, r) in &self.holes {
                     pts.push(c + (r + d) * e);
