@@ -247,3 +247,79 @@ fn checked_eval_equals_unchecked_inside_and_errs_outside() {
     }
     assert!(count > 1000, "only {count} outside points");
 }
+
+#[test]
+fn checked_eval_agrees_with_point_location_on_a_grid() {
+    use conav::transform::{Location, Transformation};
+    let ex = pole_sum(4);
+    let scene = letter_c_scene();
+    let c_map = ConformalMap::compute(
+        &scene,
+        Some(C64::new(0.3, 0.6)),
+        &KoebeParams::default(),
+        &mut |_| {},
+    )
+    .expect("scene maps");
+    for (label, map) in [("pole sum", build(&ex)), ("letter C", c_map)] {
+        let region = map.region().clone();
+        let bbox = region.bounding_box();
+        let (w, h) = (bbox.max.re - bbox.min.re, bbox.max.im - bbox.min.im);
+        let (mut inside, mut outside) = (0, 0);
+        let n = 160;
+        for i in 0..=n {
+            for j in 0..=n {
+                let z = C64::new(
+                    bbox.min.re - 0.05 * w + 1.1 * w * i as f64 / n as f64,
+                    bbox.min.im - 0.05 * h + 1.1 * h * j as f64 / n as f64,
+                );
+                match region.locate(z) {
+                    Location::Outside(_) => {
+                        outside += 1;
+                        assert!(
+                            map.eval(z).is_err(),
+                            "{label}: {z} is outside but evaluates"
+                        );
+                    }
+                    _ => {
+                        inside += 1;
+                        assert_eq!(map.eval(z), Ok(map.eval_unchecked(z)), "{label}: at {z}");
+                    }
+                }
+            }
+        }
+        println!(
+            "{label}: {inside} grid points inside, {outside} outside: checked eval agrees with point location"
+        );
+    }
+}
+
+#[test]
+fn self_measurement_reports_every_operation() {
+    use conav::conformal::timing;
+    let ex = pole_sum(4);
+    let map = build(&ex);
+    let start = std::time::Instant::now();
+    let t = timing::measure(&map, ex.phi.f(C64::new(0.1, -0.2)), 6).expect("measures");
+    let seconds = start.elapsed().as_secs_f64();
+    println!(
+        "pole sum, 4 holes ({} compact nodes): eval {:.0} ns, checked eval {:.0} ns, query {:.0} ns, inverse {:.0} ns over {} points × {} passes, in {seconds:.3} s",
+        map.composed().compact().len(),
+        t.eval_ns,
+        t.checked_eval_ns,
+        t.query_ns,
+        t.inverse_ns,
+        t.points,
+        t.passes
+    );
+    for (name, ns) in [
+        ("eval", t.eval_ns),
+        ("checked eval", t.checked_eval_ns),
+        ("query", t.query_ns),
+        ("inverse", t.inverse_ns),
+    ] {
+        assert!(ns.is_finite() && ns > 0.0, "{name}: {ns} ns");
+    }
+    assert_eq!(t.points, timing::DEFAULT_TIMING_POINTS);
+    // A goal outside the workspace is an error, not a timing.
+    assert!(timing::measure(&map, C64::new(10.0, 0.0), 6).is_err());
+}

@@ -78,11 +78,17 @@ pub struct CauchyValue {
 }
 
 /// A point at least this many local node spacings from every node, with a winding number
-/// within [`CERTIFY_WINDING`] of 1, is inside the domain (the trapezoidal winding number is
-/// then within ~e^{−2π·2.5} ≈ 2e-7 of the true one, 1 inside and 0 outside).
-pub const CERTIFY_SPACINGS: f64 = 3.0;
+/// within [`CERTIFY_WINDING`] of 1, is inside the domain.
+///
+/// Why this is a proof: the true winding number of the boundary (outer counter-clockwise,
+/// obstacles clockwise) is 1 in the workspace and 0 anywhere else. A point one spacing h from
+/// every node is at least √(1 − ¼)·h ≈ 0.87 h from the curve, where the trapezoidal error of
+/// ∮ dη/(η − z) is about 2e^{−2π·0.87} ≈ 0.008 per nearby boundary; so a sum within
+/// [`CERTIFY_WINDING`] of 1 cannot come from a true 0. Nearer points (or outside ones) are
+/// left to exact point location.
+pub const CERTIFY_SPACINGS: f64 = 1.0;
 /// See [`CERTIFY_SPACINGS`].
-pub const CERTIFY_WINDING: f64 = 1e-3;
+pub const CERTIFY_WINDING: f64 = 0.05;
 
 impl CauchyValue {
     /// Whether the indicators prove that the point is inside the domain (false: unknown —

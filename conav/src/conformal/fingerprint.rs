@@ -93,7 +93,7 @@ impl Fingerprint {
                 f64::INFINITY
             };
             // NaN (a corrupt sample) is a mismatch too.
-            if !(deviation <= tolerance) {
+            if deviation.is_nan() || deviation > tolerance {
                 return Err(GeometryMismatch::Boundary {
                     boundary: role,
                     deviation,

@@ -9,9 +9,10 @@
 //! stop when |T(z) − w| ≤ tolerance, or — once a full step no longer reduces the residual, the
 //! rounding floor of T — when the residual is below [`ACCEPT_FACTOR`] × tolerance. The answer
 //! is then checked to lie in the closed workspace: certified for free by the Cauchy sum's
-//! winding number far from the boundary ([`super::cauchy::CERTIFY_SPACINGS`]), by exact point
-//! location near it. Since T is univalent on the workspace, a point of the workspace with
-//! T(z) = w is *the* preimage; anything else is an error, never an answer.
+//! winding number more than a node spacing from the boundary
+//! ([`super::cauchy::CERTIFY_SPACINGS`]), by exact point location nearer to it. Since T is
+//! univalent on the workspace, a point of the workspace with T(z) = w is *the* preimage;
+//! anything else is an error, never an answer.
 //!
 //! Accuracy: the error in z is about |T(z) − w|/|T′(z)| plus the error of T itself divided by
 //! |T′|, so it grows where the map crushes the workspace (|T′| ≈ 1e-2 in a letter C's cavity).

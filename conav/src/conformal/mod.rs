@@ -12,6 +12,7 @@
 //! * [`inverse`] — T⁻¹ by Newton's method from a w-plane Cauchy guess.
 //! * [`koebe`] — the Koebe-type iteration composing simply connected maps (sweep and driver).
 //! * [`saved`] — saving and loading maps (versioned JSON with fingerprint and checksum).
+//! * [`timing`] — self-measurement of evaluation, control-query and inverse times.
 //! * [`map`] — [`ConformalMap`]: the result on a validated region, behind `Transformation`.
 
 pub mod agreement;
@@ -27,6 +28,7 @@ pub mod nodes;
 pub mod saved;
 pub mod simply;
 pub mod spectral;
+pub mod timing;
 
 pub use agreement::{Agreement, AgreementParams, CompactReport};
 pub use compact::{BoundaryCompaction, CompactMap, Resampling};
@@ -35,3 +37,4 @@ pub use koebe::{ComposedMap, Domain, KoebeError, KoebeParams, KoebeReport, Progr
 pub use map::{ConformalMap, MapError};
 pub use nodes::NodeCount;
 pub use saved::{LoadError, SaveError};
+pub use timing::{Timing, TimingParams};
