@@ -13,6 +13,8 @@
 
 use std::time::Instant;
 
+use rayon::prelude::*;
+
 use super::barycentric::Barycentric;
 use super::nodes::{self, MAX_NODES, NodeCount};
 use super::simply::SimpleMap;
@@ -224,7 +226,7 @@ impl ComposedMap {
         loop {
             let probe = adaptive && refinements < params.max_refinements;
             let mut map = match iterate(domain, &curves, &counts, params, probe, observer)? {
-                Built::Map(map) => map,
+                Built::Map(map) => *map,
                 Built::Refine(new_counts) => {
                     counts = new_counts;
                     refinements += 1;
@@ -355,11 +357,15 @@ impl State {
                 self.dz[b].copy_from_slice(map.boundary_ds());
                 continue;
             }
-            for (z, dz) in self.z[b].iter_mut().zip(self.dz[b].iter_mut()) {
-                let (w, d) = map.eval(*z);
-                *z = w;
-                *dz *= d;
-            }
+            self.z[b]
+                .par_iter_mut()
+                .zip(self.dz[b].par_iter_mut())
+                .with_min_len(64)
+                .for_each(|(z, dz)| {
+                    let (w, d) = map.eval(*z);
+                    *z = w;
+                    *dz *= d;
+                });
         }
         for (i, p) in self.points.iter_mut().enumerate() {
             // The mapped obstacle's point goes to the centre of its new unit circle; keeping the
@@ -378,7 +384,7 @@ impl State {
 
 /// The outcome of one build at fixed node counts.
 enum Built {
-    Map(ComposedMap),
+    Map(Box<ComposedMap>),
     /// The resolution probe found under-resolved boundaries: rebuild with these counts.
     Refine(Vec<usize>),
 }
@@ -546,7 +552,7 @@ fn iterate(
         })
         .collect();
     let compact = Barycentric::new(cat(&z0), weights, cat(&images), cat(&derivs));
-    Ok(Built::Map(ComposedMap {
+    Ok(Built::Map(Box::new(ComposedMap {
         maps,
         compact,
         rotation,
@@ -555,7 +561,7 @@ fn iterate(
         boundary_images: images,
         boundary_derivs: derivs,
         report,
-    }))
+    })))
 }
 
 /// Least-squares circle through points (Kåsa's algebraic fit, exact for points on a circle),

@@ -20,8 +20,9 @@
 
 use std::f64::consts::PI;
 
-use faer::Mat;
 use faer::linalg::solvers::Solve;
+use faer::{Mat, MatRef};
+use rayon::prelude::*;
 
 use super::spectral::Spectral;
 use crate::C64;
@@ -68,70 +69,52 @@ pub fn solve_riemann_hilbert(
             }
         })
         .collect();
-
-    // Column-major assembly of I − N (for the solve) and M₁ (for applying M).
-    let mut i_minus_n = Mat::<f64>::zeros(n, n);
-    let mut m1 = Mat::<f64>::zeros(n, n);
-    let mut n_rowsum = vec![0.0; n];
-    let mut m1_rowsum = vec![0.0; n];
-    for j in 0..n {
-        let g = deta[j] / a[j] * (h / PI);
-        let eta_j = eta[j];
-        let col_n = i_minus_n
-            .col_mut(j)
-            .try_as_col_major_mut()
-            .expect("contiguous column");
-        let col_n = col_n.as_slice_mut();
-        let col_m = m1
-            .col_mut(j)
-            .try_as_col_major_mut()
-            .expect("contiguous column");
-        let col_m = col_m.as_slice_mut();
-        for i in 0..n {
-            if i == j {
-                continue;
-            }
-            let q = a[i] * g / (eta_j - eta[i]);
-            let nij = q.im;
-            let mij = q.re + cot[(i + n - j) % n] * (h / (2.0 * PI));
-            col_n[i] = -nij;
-            col_m[i] = mij;
-            n_rowsum[i] += nij;
-            m1_rowsum[i] += mij;
-        }
-    }
-    for i in 0..n {
-        // N_ii = −1 − Σ_{j≠i} N_ij, so (I − N)_ii = 2 + Σ_{j≠i} N_ij.
-        i_minus_n[(i, i)] = 2.0 + n_rowsum[i];
-        m1[(i, i)] = -m1_rowsum[i];
-    }
-
-    let apply_m = |f: &[f64]| -> Vec<f64> {
-        let mut out = sp.conjugate_neg(f);
-        mat_vec_add(&m1, f, &mut out);
-        out
+    // g_j = h/π · η′_j / A_j, so that h·K(s_i, s_j) = A_i·g_j/(η_j − η_i).
+    let g: Vec<C64> = deta.iter().zip(a).map(|(d, a)| d / a * (h / PI)).collect();
+    let row = Row {
+        eta,
+        a,
+        g: &g,
+        cot: &cot,
+        h,
     };
 
-    let m_mu = apply_m(mu);
-    let rhs = Mat::<f64>::from_fn(n, 1, |i, _| -m_mu[i]);
-    let lu = i_minus_n.partial_piv_lu();
-    let sol = lu.solve(&rhs);
+    // Row i of I − N is stored as column i (the transpose, column-major), so rows are
+    // assembled independently in parallel; the same pass accumulates (M₁μ)_i, so M₁ is never
+    // stored.
+    let mut at = vec![0.0f64; n * n];
+    let mut m1_mu = vec![0.0f64; n];
+    at.par_chunks_mut(n)
+        .zip(m1_mu.par_iter_mut())
+        .enumerate()
+        .for_each(|(i, (col, m1_mu_i))| {
+            *m1_mu_i = row.assemble(i, col, mu);
+        });
+    let at = MatRef::from_column_major_slice(&at, n, n);
+
+    let mut rhs = sp.conjugate_neg(mu);
+    for (r, m) in rhs.iter_mut().zip(&m1_mu) {
+        *r = -(*r + m);
+    }
+    let lu = at.partial_piv_lu();
+    let mut sol = Mat::<f64>::from_fn(n, 1, |i, _| rhs[i]);
+    lu.solve_transpose_in_place(sol.as_mut());
     let upsilon: Vec<f64> = (0..n).map(|i| sol[(i, 0)]).collect();
 
-    // c = [M υ − (I − N) μ] / 2
-    let mut c_vec = apply_m(&upsilon);
-    let mut a_mu = vec![0.0; n];
-    mat_vec_add(&i_minus_n, mu, &mut a_mu);
-    let mut lo = f64::INFINITY;
-    let mut hi = f64::NEG_INFINITY;
-    let mut sum = 0.0;
-    for (cv, am) in c_vec.iter_mut().zip(&a_mu) {
-        *cv = 0.5 * (*cv - am);
-        lo = lo.min(*cv);
-        hi = hi.max(*cv);
-        sum += *cv;
+    // c = [M υ − (I − N) μ] / 2 is a constant function: evaluate it on a sample of rows (M₁
+    // rows recomputed on the fly); the mean is c, the spread an accuracy check.
+    let conj_ups = sp.conjugate_neg(&upsilon);
+    let samples = C_SAMPLES.min(n);
+    let (mut lo, mut hi, mut sum) = (f64::INFINITY, f64::NEG_INFINITY, 0.0);
+    for k in 0..samples {
+        let i = k * n / samples;
+        let a_mu: f64 = at.col(i).iter().zip(mu).map(|(x, m)| x * m).sum();
+        let cv = 0.5 * (conj_ups[i] + row.m1_dot(i, &upsilon) - a_mu);
+        lo = lo.min(cv);
+        hi = hi.max(cv);
+        sum += cv;
     }
-    let c = sum / n as f64;
+    let c = sum / samples as f64;
     let finite = c.is_finite() && upsilon.iter().all(|u| u.is_finite());
     finite.then_some(RhSolution {
         upsilon,
@@ -140,12 +123,62 @@ pub fn solve_riemann_hilbert(
     })
 }
 
-/// out += A·x for a dense column-major matrix.
-fn mat_vec_add(a: &Mat<f64>, x: &[f64], out: &mut [f64]) {
-    for (j, &xj) in x.iter().enumerate() {
-        let col = a.col(j).try_as_col_major().expect("contiguous column");
-        for (o, &aij) in out.iter_mut().zip(col.as_slice()) {
-            *o += aij * xj;
+/// Rows at which the constant c is evaluated.
+const C_SAMPLES: usize = 16;
+
+/// What one row of the discretised kernels needs.
+struct Row<'a> {
+    eta: &'a [C64],
+    a: &'a [C64],
+    g: &'a [C64],
+    cot: &'a [f64],
+    h: f64,
+}
+
+impl Row<'_> {
+    /// h·K(s_i, s_j) for j ≠ i.
+    #[inline(always)]
+    fn kernel(&self, i: usize, j: usize) -> C64 {
+        self.a[i] * self.g[j] / (self.eta[j] - self.eta[i])
+    }
+
+    /// h·M₁(s_i, s_j) for j ≠ i: the real part with the cot singularity removed.
+    #[inline(always)]
+    fn m1(&self, i: usize, j: usize, q: C64) -> f64 {
+        let n = self.eta.len();
+        q.re + self.cot[(i + n - j) % n] * (self.h / (2.0 * PI))
+    }
+
+    /// Writes row i of I − N into `out` (diagonal from the row sum N·1 = −1) and returns
+    /// (M₁ f)_i (diagonal from M₁·1 = 0).
+    fn assemble(&self, i: usize, out: &mut [f64], f: &[f64]) -> f64 {
+        let (mut n_sum, mut m1_sum, mut m1_f) = (0.0, 0.0, 0.0);
+        for j in 0..out.len() {
+            if j == i {
+                continue;
+            }
+            let q = self.kernel(i, j);
+            let m = self.m1(i, j, q);
+            out[j] = -q.im;
+            n_sum += q.im;
+            m1_sum += m;
+            m1_f += m * f[j];
         }
+        // N_ii = −1 − Σ_{j≠i} N_ij, so (I − N)_ii = 2 + Σ_{j≠i} N_ij; M₁_ii = −Σ_{j≠i} M₁_ij.
+        out[i] = 2.0 + n_sum;
+        m1_f - m1_sum * f[i]
+    }
+
+    /// (M₁ f)_i, recomputing row i.
+    fn m1_dot(&self, i: usize, f: &[f64]) -> f64 {
+        let (mut m1_sum, mut m1_f) = (0.0, 0.0);
+        for (j, &fj) in f.iter().enumerate() {
+            if j != i {
+                let m = self.m1(i, j, self.kernel(i, j));
+                m1_sum += m;
+                m1_f += m * fj;
+            }
+        }
+        m1_f - m1_sum * f[i]
     }
 }
