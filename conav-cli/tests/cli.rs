@@ -1,0 +1,126 @@
+//! The command line end to end: outputs, exit codes and error messages.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn conav(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_conav"))
+        .args(args)
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+        .output()
+        .expect("run conav")
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// A file in a fresh per-test temporary directory.
+fn temp_file(test: &str, name: &str, contents: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("conav-cli-{}-{test}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join(name);
+    std::fs::write(&path, contents).expect("write temp file");
+    path
+}
+
+#[test]
+fn map_json_reports_the_paper_scene() {
+    let out = conav(&["map", "scenes/paper-fig2.toml", "--json"]);
+    assert!(out.status.success(), "exit {:?}: {}", out.status, stderr(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    assert_eq!(v["converged"], true);
+    let sweeps = v["sweeps"].as_u64().unwrap();
+    assert!((7..=9).contains(&sweeps), "sweeps {sweeps}");
+    let change = v["change"].as_f64().unwrap();
+    assert!(change < 1e-13, "change {change:.2e}");
+    let circ = v["circularity"].as_f64().unwrap();
+    assert!(circ < 1e-12, "circularity {circ:.2e}");
+    assert_eq!(v["circles"].as_array().unwrap().len(), 4);
+    assert_eq!(v["nodes"].as_array().unwrap().len(), 5);
+    assert_eq!(v["center"], serde_json::json!([0.0, 0.0]));
+    assert!(v["build_seconds"].as_f64().unwrap() > 0.0);
+    for c in v["circles"].as_array().unwrap() {
+        let r = c["radius"].as_f64().unwrap();
+        assert!(r > 0.0 && r < 1.0, "radius {r}");
+    }
+}
+
+#[test]
+fn map_summary_names_obstacles() {
+    let out = conav(&["map", "scenes/paper-fig4.toml"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("obstacles[3] (ellipse)"), "{text}");
+    assert!(text.contains("Converged"), "{text}");
+}
+
+#[test]
+fn forced_too_few_nodes_fails_with_report() {
+    let out = conav(&["map", "scenes/paper-fig2.toml", "--json", "--nodes", "16"]);
+    assert!(!out.status.success(), "16 nodes cannot reach 1e-13");
+    let err = stderr(&out);
+    assert!(err.contains("did not converge") && err.contains("best change"), "{err}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("report still printed");
+    assert_eq!(v["converged"], false);
+    assert!(v["best_change"].as_f64().unwrap().is_finite());
+}
+
+#[test]
+fn invalid_scenes_are_errors_naming_the_problem() {
+    let overlap = temp_file(
+        "overlap",
+        "scene.toml",
+        r#"
+[workspace]
+boundary = { shape = "circle", center = [0, 0], radius = 2 }
+[[obstacles]]
+shape = "circle"
+center = [0, 0]
+radius = 0.5
+[[obstacles]]
+shape = "ellipse"
+center = [0.6, 0]
+semi_axes = [0.3, 0.2]
+"#,
+    );
+    let out = conav(&["map", overlap.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let err = stderr(&out);
+    assert!(err.contains("obstacles[0]") && err.contains("obstacles[1]"), "{err}");
+
+    let unknown = temp_file("unknown", "scene.toml", "[workspace]\nboundary = { shape = \"circle\", center = [0, 0], radius = 1 }\ncentre = [0, 0]\n");
+    let out = conav(&["map", unknown.to_str().unwrap()]);
+    assert!(!out.status.success());
+    assert!(stderr(&out).contains("centre"), "{}", stderr(&out));
+
+    let missing = conav(&["map", "no/such/scene.toml"]);
+    assert!(!missing.status.success());
+    assert!(stderr(&missing).contains("no/such/scene.toml"), "{}", stderr(&missing));
+}
+
+#[test]
+fn eval_writes_csv_and_rejects_points_outside() {
+    let pts = temp_file("eval", "points.csv", "x,y\n0,0\n0.3,0.2\n1.0,0.6\n");
+    let out = conav(&["eval", "scenes/paper-fig2.toml", "--points", pts.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = String::from_utf8_lossy(&out.stdout);
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "x,y,Tx,Ty,dTx,dTy");
+    assert_eq!(lines.len(), 4, "{text}");
+    // The map is normalised at (0, 0): T = 0 there and T′ is real and positive.
+    let first: Vec<f64> = lines[1].split(',').map(|f| f.parse().unwrap()).collect();
+    assert!(first[2].abs() < 1e-14 && first[3].abs() < 1e-14, "T(0) = {} + {}i", first[2], first[3]);
+    assert!(first[4] > 0.0 && first[5].abs() < 1e-12, "T'(0) = {} + {}i", first[4], first[5]);
+    for line in &lines[1..] {
+        let v: Vec<f64> = line.split(',').map(|f| f.parse().unwrap()).collect();
+        assert!((v[2] * v[2] + v[3] * v[3]).sqrt() < 1.0, "T outside the unit disk: {line}");
+    }
+
+    let bad = temp_file("eval-bad", "points.csv", "0,0\n0.55,0.33\n");
+    let out = conav(&["eval", "scenes/paper-fig2.toml", "--points", bad.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let err = stderr(&out);
+    assert!(err.contains("line 2") && err.contains("inside obstacles[0]"), "{err}");
+    assert!(out.stdout.is_empty(), "no partial CSV on error");
+}
