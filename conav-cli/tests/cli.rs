@@ -27,7 +27,12 @@ fn temp_file(test: &str, name: &str, contents: &str) -> PathBuf {
 #[test]
 fn map_json_reports_the_paper_scene() {
     let out = conav(&["map", "scenes/paper-fig2.toml", "--json"]);
-    assert!(out.status.success(), "exit {:?}: {}", out.status, stderr(&out));
+    assert!(
+        out.status.success(),
+        "exit {:?}: {}",
+        out.status,
+        stderr(&out)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
     assert_eq!(v["converged"], true);
     let sweeps = v["sweeps"].as_u64().unwrap();
@@ -60,7 +65,10 @@ fn forced_too_few_nodes_fails_with_report() {
     let out = conav(&["map", "scenes/paper-fig2.toml", "--json", "--nodes", "16"]);
     assert!(!out.status.success(), "16 nodes cannot reach 1e-13");
     let err = stderr(&out);
-    assert!(err.contains("did not converge") && err.contains("best change"), "{err}");
+    assert!(
+        err.contains("did not converge") && err.contains("best change"),
+        "{err}"
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("report still printed");
     assert_eq!(v["converged"], false);
     assert!(v["best_change"].as_f64().unwrap().is_finite());
@@ -87,22 +95,38 @@ semi_axes = [0.3, 0.2]
     let out = conav(&["map", overlap.to_str().unwrap()]);
     assert!(!out.status.success());
     let err = stderr(&out);
-    assert!(err.contains("obstacles[0]") && err.contains("obstacles[1]"), "{err}");
+    assert!(
+        err.contains("obstacles[0]") && err.contains("obstacles[1]"),
+        "{err}"
+    );
 
-    let unknown = temp_file("unknown", "scene.toml", "[workspace]\nboundary = { shape = \"circle\", center = [0, 0], radius = 1 }\ncentre = [0, 0]\n");
+    let unknown = temp_file(
+        "unknown",
+        "scene.toml",
+        "[workspace]\nboundary = { shape = \"circle\", center = [0, 0], radius = 1 }\ncentre = [0, 0]\n",
+    );
     let out = conav(&["map", unknown.to_str().unwrap()]);
     assert!(!out.status.success());
     assert!(stderr(&out).contains("centre"), "{}", stderr(&out));
 
     let missing = conav(&["map", "no/such/scene.toml"]);
     assert!(!missing.status.success());
-    assert!(stderr(&missing).contains("no/such/scene.toml"), "{}", stderr(&missing));
+    assert!(
+        stderr(&missing).contains("no/such/scene.toml"),
+        "{}",
+        stderr(&missing)
+    );
 }
 
 #[test]
 fn eval_writes_csv_and_rejects_points_outside() {
     let pts = temp_file("eval", "points.csv", "x,y\n0,0\n0.3,0.2\n1.0,0.6\n");
-    let out = conav(&["eval", "scenes/paper-fig2.toml", "--points", pts.to_str().unwrap()]);
+    let out = conav(&[
+        "eval",
+        "scenes/paper-fig2.toml",
+        "--points",
+        pts.to_str().unwrap(),
+    ]);
     assert!(out.status.success(), "{}", stderr(&out));
     let text = String::from_utf8_lossy(&out.stdout);
     let lines: Vec<&str> = text.lines().collect();
@@ -110,17 +134,38 @@ fn eval_writes_csv_and_rejects_points_outside() {
     assert_eq!(lines.len(), 4, "{text}");
     // The map is normalised at (0, 0): T = 0 there and T′ is real and positive.
     let first: Vec<f64> = lines[1].split(',').map(|f| f.parse().unwrap()).collect();
-    assert!(first[2].abs() < 1e-14 && first[3].abs() < 1e-14, "T(0) = {} + {}i", first[2], first[3]);
-    assert!(first[4] > 0.0 && first[5].abs() < 1e-12, "T'(0) = {} + {}i", first[4], first[5]);
+    assert!(
+        first[2].abs() < 1e-14 && first[3].abs() < 1e-14,
+        "T(0) = {} + {}i",
+        first[2],
+        first[3]
+    );
+    assert!(
+        first[4] > 0.0 && first[5].abs() < 1e-12,
+        "T'(0) = {} + {}i",
+        first[4],
+        first[5]
+    );
     for line in &lines[1..] {
         let v: Vec<f64> = line.split(',').map(|f| f.parse().unwrap()).collect();
-        assert!((v[2] * v[2] + v[3] * v[3]).sqrt() < 1.0, "T outside the unit disk: {line}");
+        assert!(
+            (v[2] * v[2] + v[3] * v[3]).sqrt() < 1.0,
+            "T outside the unit disk: {line}"
+        );
     }
 
     let bad = temp_file("eval-bad", "points.csv", "0,0\n0.55,0.33\n");
-    let out = conav(&["eval", "scenes/paper-fig2.toml", "--points", bad.to_str().unwrap()]);
+    let out = conav(&[
+        "eval",
+        "scenes/paper-fig2.toml",
+        "--points",
+        bad.to_str().unwrap(),
+    ]);
     assert!(!out.status.success());
     let err = stderr(&out);
-    assert!(err.contains("line 2") && err.contains("inside obstacles[0]"), "{err}");
+    assert!(
+        err.contains("line 2") && err.contains("inside obstacles[0]"),
+        "{err}"
+    );
     assert!(out.stdout.is_empty(), "no partial CSV on error");
 }

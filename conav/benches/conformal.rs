@@ -5,8 +5,11 @@
 use std::hint::black_box;
 
 use conav::C64;
+use conav::conformal::ConformalMap;
 use conav::conformal::{ComposedMap, Domain, KoebeParams, NodeCount};
 use conav::geometry::Curve;
+use conav::scene::Scene;
+use conav::transform::Transformation;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 
 #[path = "../tests/support/mod.rs"]
@@ -86,5 +89,47 @@ fn benches(c: &mut Criterion) {
     });
 }
 
-criterion_group!(conformal, benches);
+/// The shipped scenes: build to 1e-13 with automatic nodes, and one (T, T′) evaluation with and
+/// without the point-location check.
+fn scenes(c: &mut Criterion) {
+    let mut group = c.benchmark_group("build_scene");
+    group.sample_size(10);
+    for name in ["paper-fig2", "paper-fig4", "twelve-ellipses"] {
+        let scene = Scene::load(format!("../scenes/{name}.toml")).expect("scene");
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                black_box(
+                    ConformalMap::compute(
+                        &scene.region,
+                        scene.center,
+                        &KoebeParams::default(),
+                        &mut |_| {},
+                    )
+                    .expect("converges"),
+                )
+            })
+        });
+    }
+    group.finish();
+    let scene = Scene::load("../scenes/paper-fig2.toml").expect("scene");
+    let map = ConformalMap::compute(
+        &scene.region,
+        scene.center,
+        &KoebeParams::default(),
+        &mut |_| {},
+    )
+    .expect("converges");
+    let z = C64::new(0.3, 0.2);
+    c.bench_function("eval_fig2_checked", |b| {
+        b.iter(|| black_box(map.eval(black_box(z))))
+    });
+    c.bench_function("eval_fig2_unchecked", |b| {
+        b.iter(|| black_box(map.eval_unchecked(black_box(z))))
+    });
+    c.bench_function("eval_fig2_composed", |b| {
+        b.iter(|| black_box(map.composed().eval_composed(black_box(z))))
+    });
+}
+
+criterion_group!(conformal, benches, scenes);
 criterion_main!(conformal);
