@@ -211,7 +211,7 @@ fn out_of_range_values_are_rejected() {
         ),
         (
             ("[workspace]\n", "[workspace]\nnodes = 100\n"),
-            "workspace.nodes = 100 must be a power of two between 16 and 65536",
+            "workspace.nodes = 100 must be a power of two between 16 and 4096",
         ),
         (
             ("[workspace]\n", "[workspace]\ntolerance = 0\n"),

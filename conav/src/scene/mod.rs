@@ -13,7 +13,7 @@
 //! boundary = { shape = "ellipse", center = [0, 0], semi_axes = [1.6, 1.3], angle = 0.0 }
 //! center = [0.0, 0.0]   # optional map centre z_c (default: Region::default_center)
 //! tolerance = 1e-13     # optional stopping tolerance of the map iteration
-//! nodes = 512           # optional expert override: nodes per boundary, power of two, 16..=65536
+//! nodes = 512           # optional expert override: nodes per boundary, power of two, 16..=4096
 //!
 //! [[obstacles]]         # any number
 //! shape = "letter_c"    # circle | ellipse | polar | fourier | inverted_ellipse | letter_c

@@ -29,7 +29,7 @@ pub const DEFAULT_GOAL_TOLERANCE: f64 = 1e-6;
 /// Smallest `workspace.nodes` accepted.
 pub const MIN_NODES: usize = 16;
 /// Largest `workspace.nodes` accepted.
-pub const MAX_NODES: usize = 1 << 16;
+pub const MAX_NODES: usize = crate::conformal::nodes::MAX_NODES;
 
 /// A validated scene.
 #[derive(Clone, Debug)]
