@@ -93,6 +93,8 @@ pub fn report_json(r: &KoebeReport) -> Value {
         "resolution_per_boundary": r.resolution.iter().map(|&c| finite_or_null(c)).collect::<Vec<_>>(),
         "c_spread": finite_or_null(r.c_spread),
         "refinements": r.refinements,
+        "factorizations": r.factorizations,
+        "refined_solves": r.refined_solves,
         "build_seconds": r.build_seconds,
         "circles": r.circles.iter().map(|d| json!({"center": [d.center.re, d.center.im], "radius": d.radius})).collect::<Vec<_>>(),
     })

@@ -16,6 +16,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use super::barycentric::Barycentric;
+use super::neumann::LuCache;
 use super::nodes::{self, MAX_NODES, NodeCount};
 use super::simply::SimpleMap;
 use super::spectral::Spectral;
@@ -100,6 +101,10 @@ pub struct KoebeReport {
     pub resolution: Vec<f64>,
     /// Builds with doubled node counts after a failed resolution check.
     pub refinements: usize,
+    /// Dense LU factorisations in the final build, and solves answered instead by iterative
+    /// refinement with the previous sweep's factors (work counts).
+    pub factorizations: usize,
+    pub refined_solves: usize,
     /// Wall time of the whole build, all refinements included.
     pub build_seconds: f64,
 }
@@ -413,6 +418,7 @@ fn iterate(
         .unzip();
     let tangents = dz0.clone();
     let plans: Vec<Spectral> = counts.iter().map(|&n| Spectral::new(n)).collect();
+    let mut caches: Vec<LuCache> = counts.iter().map(|_| LuCache::default()).collect();
     let mut state = State {
         z: z0.clone(),
         dz: dz0,
@@ -430,13 +436,20 @@ fn iterate(
         let previous = state.z.clone();
         for step in (1..=m).chain(std::iter::once(0)) {
             let map = if step == 0 {
-                SimpleMap::interior(&state.z[0], &state.dz[0], state.center, &plans[0])
+                SimpleMap::interior_with(
+                    &state.z[0],
+                    &state.dz[0],
+                    state.center,
+                    &plans[0],
+                    &mut caches[0],
+                )
             } else {
-                SimpleMap::exterior(
+                SimpleMap::exterior_with(
                     &state.z[step],
                     &state.dz[step],
                     state.points[step - 1],
                     &plans[step],
+                    &mut caches[step],
                 )
             }
             .ok_or(KoebeError::SolveFailed {
@@ -539,6 +552,8 @@ fn iterate(
         c_spread,
         resolution,
         refinements: 0,
+        factorizations: caches.iter().map(|c| c.factorizations).sum(),
+        refined_solves: caches.iter().map(|c| c.reuses).sum(),
         build_seconds: 0.0,
     };
     let cat = |v: &[Vec<C64>]| v.iter().flatten().copied().collect::<Vec<C64>>();

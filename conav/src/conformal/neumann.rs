@@ -20,8 +20,8 @@
 
 use std::f64::consts::PI;
 
-use faer::linalg::solvers::Solve;
-use faer::{Mat, MatRef};
+use faer::linalg::solvers::{PartialPivLu, Solve};
+use faer::{Col, Mat, MatRef};
 use rayon::prelude::*;
 
 use super::spectral::Spectral;
@@ -48,6 +48,7 @@ pub fn solve_riemann_hilbert(
     a: &[C64],
     mu: &[f64],
     sp: &Spectral,
+    cache: &mut LuCache,
 ) -> Option<RhSolution> {
     let n = sp.len();
     assert!(
@@ -96,10 +97,7 @@ pub fn solve_riemann_hilbert(
     for (r, m) in rhs.iter_mut().zip(&m1_mu) {
         *r = -(*r + m);
     }
-    let lu = at.partial_piv_lu();
-    let mut sol = Mat::<f64>::from_fn(n, 1, |i, _| rhs[i]);
-    lu.solve_transpose_in_place(sol.as_mut());
-    let upsilon: Vec<f64> = (0..n).map(|i| sol[(i, 0)]).collect();
+    let upsilon = cache.solve(at, &rhs);
 
     // c = [M υ − (I − N) μ] / 2 is a constant function: evaluate it on a sample of rows (M₁
     // rows recomputed on the fly); the mean is c, the spread an accuracy check.
@@ -121,6 +119,84 @@ pub fn solve_riemann_hilbert(
         c,
         c_spread: hi - lo,
     })
+}
+
+/// A factorisation of I − N kept from an earlier solve on the same boundary.
+///
+/// In the Koebe iteration a boundary's matrix changes from one sweep to the next by about the
+/// change of the iteration, so after the first sweeps the previous LU factors are an excellent
+/// approximate inverse: iterative refinement with them (residuals with the new matrix) reaches
+/// the new solution to rounding in a few O(n²) steps instead of an O(n³) factorisation. When
+/// the refinement does not contract fast enough, the matrix is factored afresh.
+#[derive(Default)]
+pub struct LuCache {
+    lu: Option<PartialPivLu<f64>>,
+    /// Fresh factorisations done.
+    pub factorizations: usize,
+    /// Solves answered by refinement with kept factors.
+    pub reuses: usize,
+}
+
+impl std::fmt::Debug for LuCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LuCache")
+            .field("factored", &self.lu.is_some())
+            .field("factorizations", &self.factorizations)
+            .field("reuses", &self.reuses)
+            .finish()
+    }
+}
+
+/// Refinement steps tried with kept factors before factoring afresh.
+const MAX_REFINEMENTS: usize = 8;
+/// Each refinement step must shrink the correction at least this much.
+const REFINE_CONTRACTION: f64 = 0.25;
+
+impl LuCache {
+    /// Solves A x = b where `at` holds Aᵀ (column-major).
+    fn solve(&mut self, at: MatRef<'_, f64>, b: &[f64]) -> Vec<f64> {
+        let n = b.len();
+        if let Some(lu) = &self.lu {
+            if let Some(x) = refine(lu, at, b) {
+                self.reuses += 1;
+                return x;
+            }
+        }
+        let lu = at.partial_piv_lu();
+        let mut sol = Mat::<f64>::from_fn(n, 1, |i, _| b[i]);
+        lu.solve_transpose_in_place(sol.as_mut());
+        self.lu = Some(lu);
+        self.factorizations += 1;
+        (0..n).map(|i| sol[(i, 0)]).collect()
+    }
+}
+
+/// Iterative refinement of A x = b with approximate factors `lu` (of an earlier Aᵀ); `None`
+/// if it does not converge to rounding quickly.
+fn refine(lu: &PartialPivLu<f64>, at: MatRef<'_, f64>, b: &[f64]) -> Option<Vec<f64>> {
+    let n = b.len();
+    let b = Col::<f64>::from_fn(n, |i| b[i]);
+    let mut x = lu.solve_transpose(&b);
+    let scale = x
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
+    let mut previous = f64::INFINITY;
+    for _ in 0..MAX_REFINEMENTS {
+        // r = b − A x with A = atᵀ (a dense matrix-vector product).
+        let r = &b - at.transpose() * &x;
+        let d = lu.solve_transpose(&r);
+        let size = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        x += &d;
+        if size <= 4.0 * f64::EPSILON * scale {
+            return Some(x.iter().copied().collect());
+        }
+        if size > REFINE_CONTRACTION * previous {
+            return None;
+        }
+        previous = size;
+    }
+    None
 }
 
 /// Rows at which the constant c is evaluated.

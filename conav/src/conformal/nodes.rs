@@ -15,8 +15,9 @@ use super::spectral::Spectral;
 use crate::C64;
 use crate::geometry::Curve;
 
-/// Fewest nodes on any boundary.
-pub const MIN_NODES: usize = 64;
+/// Fewest nodes on any boundary (maps of smooth curves near other boundaries rarely resolve
+/// with fewer, and starting lower costs an extra resolution probe).
+pub const MIN_NODES: usize = 128;
 /// Most nodes on any boundary: a dense solve of this size takes about a second.
 pub const MAX_NODES: usize = 4096;
 /// Relative Fourier tail at which a sampled curve counts as resolved (rounding noise alone

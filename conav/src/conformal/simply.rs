@@ -18,7 +18,7 @@
 //! smooth periodic function υ, never from differentiating node positions.
 
 use super::barycentric::Barycentric;
-use super::neumann::solve_riemann_hilbert;
+use super::neumann::{LuCache, solve_riemann_hilbert};
 use super::spectral::Spectral;
 use crate::C64;
 
@@ -47,9 +47,21 @@ impl SimpleMap {
     /// Maps the interior of the counter-clockwise curve with nodes `eta` (derivatives `deta`
     /// with respect to s) onto the unit disk with `center` ↦ 0 and a positive derivative there.
     pub fn interior(eta: &[C64], deta: &[C64], center: C64, sp: &Spectral) -> Option<Self> {
+        Self::interior_with(eta, deta, center, sp, &mut LuCache::default())
+    }
+
+    /// [`SimpleMap::interior`], reusing (and updating) the factorisation kept in `cache` from
+    /// an earlier solve on a nearby curve with the same node count.
+    pub fn interior_with(
+        eta: &[C64],
+        deta: &[C64],
+        center: C64,
+        sp: &Spectral,
+        cache: &mut LuCache,
+    ) -> Option<Self> {
         let a: Vec<C64> = eta.iter().map(|&e| e - center).collect();
         let mu: Vec<f64> = a.iter().map(|a| -a.norm().ln()).collect();
-        let rh = solve_riemann_hilbert(eta, deta, &a, &mu, sp)?;
+        let rh = solve_riemann_hilbert(eta, deta, &a, &mu, sp, cache)?;
         let dups = sp.derivative(&rh.upsilon);
         let n = eta.len();
         let mut boundary = Vec::with_capacity(n);
@@ -78,11 +90,22 @@ impl SimpleMap {
     /// Maps the exterior of the clockwise curve with nodes `eta` onto |w| > 1 with ∞ ↦ ∞ and a
     /// positive derivative at ∞; `center` is a point inside the curve.
     pub fn exterior(eta: &[C64], deta: &[C64], center: C64, sp: &Spectral) -> Option<Self> {
+        Self::exterior_with(eta, deta, center, sp, &mut LuCache::default())
+    }
+
+    /// [`SimpleMap::exterior`], reusing (and updating) the factorisation kept in `cache`.
+    pub fn exterior_with(
+        eta: &[C64],
+        deta: &[C64],
+        center: C64,
+        sp: &Spectral,
+        cache: &mut LuCache,
+    ) -> Option<Self> {
         let n = eta.len();
         let a = vec![C64::new(1.0, 0.0); n];
         let rel: Vec<C64> = eta.iter().map(|&e| e - center).collect();
         let mu: Vec<f64> = rel.iter().map(|r| r.norm().ln()).collect();
-        let rh = solve_riemann_hilbert(eta, deta, &a, &mu, sp)?;
+        let rh = solve_riemann_hilbert(eta, deta, &a, &mu, sp, cache)?;
         let dups = sp.derivative(&rh.upsilon);
         let mut boundary = Vec::with_capacity(n);
         let mut boundary_ds = Vec::with_capacity(n);
