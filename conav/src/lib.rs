@@ -16,10 +16,12 @@
 //! * [`sim`] — safe adaptive integration of robot trajectories.
 //! * [`scene`] — scene files (TOML) parsed into validated library types.
 //! * [`plot`] — figures (SVG and PNG).
+//! * [`mission`] — a scene's robots run to its goal on one map, with the checks of the result.
 
 pub mod conformal;
 pub mod control;
 pub mod geometry;
+pub mod mission;
 pub mod navigation;
 pub mod plot;
 pub mod scene;
