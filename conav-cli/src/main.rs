@@ -3,10 +3,12 @@
 
 mod csv;
 mod eval_cmd;
+mod figures_out;
 mod map_cmd;
+mod output;
 mod progress;
+mod simulate_cmd;
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -25,6 +27,8 @@ enum Command {
     Map(map_cmd::MapArgs),
     /// Evaluate T and T′ at the points of a CSV file (x,y rows), writing CSV to stdout.
     Eval(eval_cmd::EvalArgs),
+    /// Drive the scene's robots to its goal; write trajectories, a summary and figures.
+    Simulate(simulate_cmd::SimulateArgs),
 }
 
 fn main() -> ExitCode {
@@ -32,6 +36,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Map(args) => map_cmd::run(&args),
         Command::Eval(args) => eval_cmd::run(&args),
+        Command::Simulate(args) => simulate_cmd::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -40,11 +45,4 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
-}
-
-/// The scene argument shared by the commands.
-#[derive(clap::Args, Debug)]
-struct SceneArg {
-    /// Scene file (TOML).
-    scene: PathBuf,
 }

@@ -1,0 +1,160 @@
+//! `conav simulate`: every robot of a scene driven to the goal on the scene's map; writes
+//! `trajectories.csv`, `summary.json` and the figures into the output directory.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use conav::conformal::ConformalMap;
+use conav::mission::{Mission, RobotRun};
+use conav::navigation::CriticalPointParams;
+use conav::scene::{RobotModel, Scene};
+use conav::transform::BoundaryRole;
+use serde_json::{Value, json};
+
+use crate::map_cmd::{build_map_for, load_scene};
+use crate::output::Staged;
+
+#[derive(clap::Args, Debug)]
+pub struct SimulateArgs {
+    /// Scene file (TOML) with `[navigation]` and `[[robots]]`.
+    pub scene: PathBuf,
+    /// Output directory (created; written only if the whole run succeeds).
+    #[arg(long, default_value = "out/simulate")]
+    pub out: PathBuf,
+    /// Expert override: nodes per boundary.
+    #[arg(long)]
+    pub nodes: Option<usize>,
+}
+
+pub fn run(args: &SimulateArgs) -> Result<()> {
+    let scene = load_scene(&args.scene)?;
+    if scene.robots.is_empty() {
+        bail!("{}: the scene has no [[robots]] to simulate", args.scene.display());
+    }
+    let map = build_map_for(&scene, &args.scene, args.nodes)?;
+    let outcome = simulate(&scene, &map, &args.scene)?;
+    let mut staged = Staged::default();
+    staged.add("trajectories.csv", trajectories_csv(&outcome.runs));
+    staged.add("summary.json", format!("{:#}\n", summary_json(&scene, &map, &outcome)));
+    crate::figures_out::add_mission_figures(&mut staged, &scene, &map, &outcome.mission, &outcome.runs, "")?;
+    let written = staged.commit(&args.out)?;
+    print_outcome(&scene, &outcome.runs);
+    println!("wrote {} files to {}", written.len(), args.out.display());
+    Ok(())
+}
+
+/// A scene's mission and its runs.
+pub struct Outcome<'m> {
+    pub mission: Mission<'m>,
+    pub runs: Vec<RobotRun>,
+    pub critical: Value,
+    pub seconds: f64,
+}
+
+/// Runs every robot of `scene` on `map`.
+pub fn simulate<'m>(scene: &Scene, map: &'m ConformalMap, path: &Path) -> Result<Outcome<'m>> {
+    let mission = Mission::from_scene(map, scene).with_context(|| format!("in {}", path.display()))?;
+    let started = std::time::Instant::now();
+    let runs = mission.run().with_context(|| format!("simulating {}", path.display()))?;
+    let seconds = started.elapsed().as_secs_f64();
+    let report = mission.check_critical_points(&CriticalPointParams::default());
+    let critical = json!({
+        "exponent": report.exponent,
+        "ok": report.ok,
+        "minima": report.minima.len(),
+        "saddles": report.saddles.len(),
+        "maxima": report.maxima.len(),
+        "degenerate": report.degenerate.len(),
+    });
+    Ok(Outcome { mission, runs, critical, seconds })
+}
+
+/// `run,t,x,y,vx,vy,phi`, runs numbered from 0 in scene order.
+pub fn trajectories_csv(runs: &[RobotRun]) -> String {
+    let mut out = String::from("run,t,x,y,vx,vy,phi\n");
+    for run in runs {
+        for s in &run.record.samples {
+            writeln!(out, "{},{},{},{},{},{},{}", run.index, s.t, s.x.re, s.x.im, s.v.re, s.v.im, s.phi)
+                .expect("write to String");
+        }
+    }
+    out
+}
+
+pub fn summary_json(scene: &Scene, map: &ConformalMap, outcome: &Outcome<'_>) -> Value {
+    let runs: Vec<Value> = outcome
+        .runs
+        .iter()
+        .map(|r| {
+            let s = &r.summary;
+            json!({
+                "robot": r.index,
+                "model": r.robot.model.name(),
+                "start": [s.start.re, s.start.im],
+                "reached_goal": s.reached_goal,
+                "stop": format!("{:?}", s.stop),
+                "final_distance": s.final_distance,
+                "final_speed": s.final_speed,
+                "min_clearance": s.min_clearance,
+                "clearance": s.clearance.iter().map(|c| json!({
+                    "boundary": scene.boundary_name(c.boundary).to_string(),
+                    "distance": c.distance,
+                })).collect::<Vec<_>>(),
+                "time": s.time,
+                "steps": s.accepted_steps,
+                "rejected_steps": s.rejected_steps,
+                "unsafe_steps": s.unsafe_steps,
+                "evaluations": s.evaluations,
+                "lyapunov": {
+                    "samples": s.lyapunov.samples,
+                    "initial": s.lyapunov.initial,
+                    "final": s.lyapunov.last,
+                    "max_increase": s.lyapunov.max_increase,
+                    "non_increasing": s.lyapunov.non_increasing,
+                },
+            })
+        })
+        .collect();
+    let goal = outcome.mission.goal();
+    json!({
+        "goal": [goal.re, goal.im],
+        "k": outcome.mission.navigation().sphere_function().exponent(),
+        "critical_points": outcome.critical,
+        "map": crate::map_cmd::report_json(map.report()),
+        "simulation_seconds": outcome.seconds,
+        "runs": runs,
+    })
+}
+
+pub fn robot_label(robot: &conav::scene::RobotSpec) -> String {
+    match robot.model {
+        RobotModel::Kinematic => match robot.speed {
+            Some(v) => format!("kinematic (speed {v}) from ({}, {})", robot.start.re, robot.start.im),
+            None => format!("kinematic from ({}, {})", robot.start.re, robot.start.im),
+        },
+        RobotModel::Dynamic => format!("dynamic λ = {} from ({}, {})", robot.damping, robot.start.re, robot.start.im),
+    }
+}
+
+fn print_outcome(scene: &Scene, runs: &[RobotRun]) {
+    for r in runs {
+        let s = &r.summary;
+        let nearest = s
+            .clearance
+            .iter()
+            .min_by(|a, b| a.distance.total_cmp(&b.distance))
+            .map(|c| scene.boundary_name(c.boundary).to_string())
+            .unwrap_or_else(|| BoundaryRole::Outer.to_string());
+        println!(
+            "robots[{}] {}: {:?} at t = {:.3} after {} steps, final distance {:.2e}, min clearance {:.4} (to {nearest})",
+            r.index,
+            robot_label(&r.robot),
+            s.stop,
+            s.time,
+            s.accepted_steps,
+            s.final_distance,
+            s.min_clearance
+        );
+    }
+}
