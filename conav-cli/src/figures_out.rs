@@ -19,3 +19,13 @@ pub fn add_mission_figures(
 ) -> Result<()> {
     Ok(())
 }
+
+/// Adds the first-sweep and polar-grid figures of a map.
+pub fn add_sweep_figures(
+    _staged: &mut Staged,
+    _scene: &Scene,
+    _map: &ConformalMap,
+    _prefix: &str,
+) -> Result<()> {
+    Ok(())
+}

@@ -2,6 +2,7 @@
 //! Everything numerical lives in the `conav` library.
 
 mod csv;
+mod demo_cmd;
 mod eval_cmd;
 mod figures_out;
 mod map_cmd;
@@ -29,6 +30,8 @@ enum Command {
     Eval(eval_cmd::EvalArgs),
     /// Drive the scene's robots to its goal; write trajectories, a summary and figures.
     Simulate(simulate_cmd::SimulateArgs),
+    /// Reproduce the paper's simulations: figures, trajectories and report.md (default out/demo).
+    Demo(demo_cmd::DemoArgs),
 }
 
 fn main() -> ExitCode {
@@ -37,6 +40,7 @@ fn main() -> ExitCode {
         Command::Map(args) => map_cmd::run(&args),
         Command::Eval(args) => eval_cmd::run(&args),
         Command::Simulate(args) => simulate_cmd::run(&args),
+        Command::Demo(args) => demo_cmd::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

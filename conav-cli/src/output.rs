@@ -25,11 +25,16 @@ impl Staged {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        std::fs::create_dir_all(&parent).with_context(|| format!("cannot create {}", parent.display()))?;
-        let stem = dir.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
+        std::fs::create_dir_all(&parent)
+            .with_context(|| format!("cannot create {}", parent.display()))?;
+        let stem = dir
+            .file_name()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "out".into());
         let staging = parent.join(format!(".{stem}.staging-{}", std::process::id()));
         let result = self.write_staged(&staging).and_then(|names| {
-            std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("cannot create {}", dir.display()))?;
             names
                 .iter()
                 .map(|name| {
@@ -45,10 +50,12 @@ impl Staged {
     }
 
     fn write_staged(&self, staging: &Path) -> Result<Vec<String>> {
-        std::fs::create_dir_all(staging).with_context(|| format!("cannot create {}", staging.display()))?;
+        std::fs::create_dir_all(staging)
+            .with_context(|| format!("cannot create {}", staging.display()))?;
         for (name, contents) in &self.files {
             let path = staging.join(name);
-            std::fs::write(&path, contents).with_context(|| format!("cannot write {}", path.display()))?;
+            std::fs::write(&path, contents)
+                .with_context(|| format!("cannot write {}", path.display()))?;
         }
         Ok(self.files.iter().map(|(n, _)| n.clone()).collect())
     }

@@ -30,14 +30,27 @@ pub struct SimulateArgs {
 pub fn run(args: &SimulateArgs) -> Result<()> {
     let scene = load_scene(&args.scene)?;
     if scene.robots.is_empty() {
-        bail!("{}: the scene has no [[robots]] to simulate", args.scene.display());
+        bail!(
+            "{}: the scene has no [[robots]] to simulate",
+            args.scene.display()
+        );
     }
     let map = build_map_for(&scene, &args.scene, args.nodes)?;
     let outcome = simulate(&scene, &map, &args.scene)?;
     let mut staged = Staged::default();
     staged.add("trajectories.csv", trajectories_csv(&outcome.runs));
-    staged.add("summary.json", format!("{:#}\n", summary_json(&scene, &map, &outcome)));
-    crate::figures_out::add_mission_figures(&mut staged, &scene, &map, &outcome.mission, &outcome.runs, "")?;
+    staged.add(
+        "summary.json",
+        format!("{:#}\n", summary_json(&scene, &map, &outcome)),
+    );
+    crate::figures_out::add_mission_figures(
+        &mut staged,
+        &scene,
+        &map,
+        &outcome.mission,
+        &outcome.runs,
+        "",
+    )?;
     let written = staged.commit(&args.out)?;
     print_outcome(&scene, &outcome.runs);
     println!("wrote {} files to {}", written.len(), args.out.display());
@@ -54,12 +67,23 @@ pub struct Outcome<'m> {
 
 /// Runs every robot of `scene` on `map`.
 pub fn simulate<'m>(scene: &Scene, map: &'m ConformalMap, path: &Path) -> Result<Outcome<'m>> {
-    let mission = Mission::from_scene(map, scene).with_context(|| format!("in {}", path.display()))?;
+    let mission =
+        Mission::from_scene(map, scene).with_context(|| format!("in {}", path.display()))?;
     let started = std::time::Instant::now();
-    let runs = mission.run().with_context(|| format!("simulating {}", path.display()))?;
+    let runs = mission
+        .run()
+        .with_context(|| format!("simulating {}", path.display()))?;
     let seconds = started.elapsed().as_secs_f64();
     let report = mission.check_critical_points(&CriticalPointParams::default());
     let critical = json!({
+        "summary": format!(
+            "{} minimum, {} saddles, {} maxima, {} degenerate: {}",
+            report.minima.len(),
+            report.saddles.len(),
+            report.maxima.len(),
+            report.degenerate.len(),
+            if report.ok { "no spurious minimum" } else { "CHECK FAILED" }
+        ),
         "exponent": report.exponent,
         "ok": report.ok,
         "minima": report.minima.len(),
@@ -67,7 +91,12 @@ pub fn simulate<'m>(scene: &Scene, map: &'m ConformalMap, path: &Path) -> Result
         "maxima": report.maxima.len(),
         "degenerate": report.degenerate.len(),
     });
-    Ok(Outcome { mission, runs, critical, seconds })
+    Ok(Outcome {
+        mission,
+        runs,
+        critical,
+        seconds,
+    })
 }
 
 /// `run,t,x,y,vx,vy,phi`, runs numbered from 0 in scene order.
@@ -75,8 +104,12 @@ pub fn trajectories_csv(runs: &[RobotRun]) -> String {
     let mut out = String::from("run,t,x,y,vx,vy,phi\n");
     for run in runs {
         for s in &run.record.samples {
-            writeln!(out, "{},{},{},{},{},{},{}", run.index, s.t, s.x.re, s.x.im, s.v.re, s.v.im, s.phi)
-                .expect("write to String");
+            writeln!(
+                out,
+                "{},{},{},{},{},{},{}",
+                run.index, s.t, s.x.re, s.x.im, s.v.re, s.v.im, s.phi
+            )
+            .expect("write to String");
         }
     }
     out
@@ -130,10 +163,16 @@ pub fn summary_json(scene: &Scene, map: &ConformalMap, outcome: &Outcome<'_>) ->
 pub fn robot_label(robot: &conav::scene::RobotSpec) -> String {
     match robot.model {
         RobotModel::Kinematic => match robot.speed {
-            Some(v) => format!("kinematic (speed {v}) from ({}, {})", robot.start.re, robot.start.im),
+            Some(v) => format!(
+                "kinematic (speed {v}) from ({}, {})",
+                robot.start.re, robot.start.im
+            ),
             None => format!("kinematic from ({}, {})", robot.start.re, robot.start.im),
         },
-        RobotModel::Dynamic => format!("dynamic λ = {} from ({}, {})", robot.damping, robot.start.re, robot.start.im),
+        RobotModel::Dynamic => format!(
+            "dynamic λ = {} from ({}, {})",
+            robot.damping, robot.start.re, robot.start.im
+        ),
     }
 }
 

@@ -1,0 +1,224 @@
+//! `conav demo`: the paper's simulations from the shipped scenes — figures, trajectories,
+//! summaries and `report.md` comparing with the paper's numbers.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use conav::conformal::ConformalMap;
+use conav::scene::Scene;
+
+use crate::map_cmd::build_map;
+use crate::output::Staged;
+use crate::simulate_cmd::{Outcome, robot_label, simulate, summary_json, trajectories_csv};
+
+#[derive(clap::Args, Debug)]
+pub struct DemoArgs {
+    /// Output directory (written only if everything succeeds).
+    #[arg(long, default_value = "out/demo")]
+    pub out: PathBuf,
+}
+
+/// A shipped scene, embedded so the demo runs from any directory.
+struct Shipped {
+    name: &'static str,
+    text: &'static str,
+    /// The paper's sweeps and final change for this simulation, if it reports them.
+    paper: Option<(usize, f64)>,
+}
+
+const FIG1: Shipped = Shipped {
+    name: "scenes/paper-fig1.toml",
+    text: include_str!("../../scenes/paper-fig1.toml"),
+    paper: None,
+};
+const FIG2: Shipped = Shipped {
+    name: "scenes/paper-fig2.toml",
+    text: include_str!("../../scenes/paper-fig2.toml"),
+    paper: Some((7, 5.4675e-14)),
+};
+const FIG4: Shipped = Shipped {
+    name: "scenes/paper-fig4.toml",
+    text: include_str!("../../scenes/paper-fig4.toml"),
+    paper: Some((7, 3.0234e-14)),
+};
+
+pub fn run(args: &DemoArgs) -> Result<()> {
+    let started = Instant::now();
+    let mut staged = Staged::default();
+    let mut report = String::new();
+    writeln!(report, "# conav demo report\n").unwrap();
+    writeln!(
+        report,
+        "Reproduces the simulations of Fan et al., \"Conformal Navigation Transformations with \
+         Application to Robot Navigation in Complex Workspaces\", from the shipped scenes. Written \
+         by `conav demo` ({}).\n",
+        env!("CARGO_PKG_VERSION")
+    )
+    .unwrap();
+
+    // Fig. 1: the first sweep of the iteration, and a polar grid and its image.
+    let scene1 = load(&FIG1)?;
+    let (map1, t1) = timed_map(&scene1, FIG1.name)?;
+    crate::figures_out::add_sweep_figures(&mut staged, &scene1, &map1, "fig1")?;
+    section_map(
+        &mut report,
+        "Fig. 1 scene (three obstacles)",
+        &FIG1,
+        &scene1,
+        &map1,
+        t1,
+    );
+
+    // Figs. 2 and 3: four kinematic robots; Fig. 4: dynamic robots with two dampings.
+    for (shipped, prefix, title) in [
+        (
+            &FIG2,
+            "fig2",
+            "First simulation (Figs. 2 and 3): kinematic robots",
+        ),
+        (&FIG4, "fig4", "Second simulation (Fig. 4): dynamic robots"),
+    ] {
+        let scene = load(shipped)?;
+        let (map, seconds) = timed_map(&scene, shipped.name)?;
+        let outcome = simulate(&scene, &map, std::path::Path::new(shipped.name))?;
+        staged.add(
+            format!("{prefix}-trajectories.csv"),
+            trajectories_csv(&outcome.runs),
+        );
+        staged.add(
+            format!("{prefix}-summary.json"),
+            format!("{:#}\n", summary_json(&scene, &map, &outcome)),
+        );
+        let figures_started = Instant::now();
+        crate::figures_out::add_mission_figures(
+            &mut staged,
+            &scene,
+            &map,
+            &outcome.mission,
+            &outcome.runs,
+            prefix,
+        )?;
+        let figure_seconds = figures_started.elapsed().as_secs_f64();
+        section_map(&mut report, title, shipped, &scene, &map, seconds);
+        section_runs(&mut report, &outcome, figure_seconds);
+    }
+    writeln!(
+        report,
+        "Total wall time of the demo: {:.2} s.",
+        started.elapsed().as_secs_f64()
+    )
+    .unwrap();
+    staged.add("report.md", report);
+    let written = staged.commit(&args.out)?;
+    println!(
+        "wrote {} files to {} (see report.md)",
+        written.len(),
+        args.out.display()
+    );
+    Ok(())
+}
+
+fn load(shipped: &Shipped) -> Result<Scene> {
+    Scene::from_toml_str(shipped.text, shipped.name).map_err(anyhow::Error::from)
+}
+
+fn timed_map(scene: &Scene, name: &str) -> Result<(ConformalMap, f64)> {
+    let t = Instant::now();
+    let map = build_map(scene, None).with_context(|| format!("building the map of {name}"))?;
+    Ok((map, t.elapsed().as_secs_f64()))
+}
+
+fn section_map(
+    report: &mut String,
+    title: &str,
+    shipped: &Shipped,
+    scene: &Scene,
+    map: &ConformalMap,
+    seconds: f64,
+) {
+    let r = map.report();
+    writeln!(report, "## {title}\n").unwrap();
+    let kinds: Vec<String> = (0..scene.region.obstacle_count())
+        .map(|i| {
+            scene
+                .boundary_name(conav::transform::BoundaryRole::Obstacle(i))
+                .to_string()
+        })
+        .collect();
+    writeln!(report, "Scene `{}`: {}.\n", shipped.name, kinds.join(", ")).unwrap();
+    writeln!(report, "| map | conav | paper |\n|---|---|---|").unwrap();
+    let (ps, pc) = shipped
+        .paper
+        .map(|(s, c)| (s.to_string(), format!("{c:.4e}")))
+        .unwrap_or(("—".into(), "—".into()));
+    writeln!(
+        report,
+        "| sweeps to ‖T̄ₙ − T̄ₙ₋₁‖ < 1e-13 | {} | {ps} |",
+        r.sweeps
+    )
+    .unwrap();
+    writeln!(report, "| final change | {:.4e} | {pc} |", r.change()).unwrap();
+    writeln!(
+        report,
+        "| boundary images off their circles (max) | {:.2e} | — |",
+        r.max_circularity()
+    )
+    .unwrap();
+    writeln!(
+        report,
+        "| nodes per boundary (outer first) | {:?} | — |",
+        r.nodes
+    )
+    .unwrap();
+    writeln!(report, "| build time | {:.3} s | — |\n", seconds).unwrap();
+    let history: Vec<String> = r.history.iter().map(|c| format!("{c:.2e}")).collect();
+    writeln!(report, "Change per sweep: {}.\n", history.join(", ")).unwrap();
+    writeln!(report, "Sphere world (disks in obstacle order):\n").unwrap();
+    for (k, d) in r.circles.iter().enumerate() {
+        writeln!(
+            report,
+            "* {}: centre ({:+.10}, {:+.10}), radius {:.10}",
+            kinds[k], d.center.re, d.center.im, d.radius
+        )
+        .unwrap();
+    }
+    writeln!(report).unwrap();
+}
+
+fn section_runs(report: &mut String, outcome: &Outcome<'_>, figure_seconds: f64) {
+    let goal = outcome.mission.goal();
+    writeln!(
+        report,
+        "Goal ({}, {}), k = {}. Critical points of φ on the sphere world: {} (expect one minimum at the goal and one saddle per obstacle).\n",
+        goal.re,
+        goal.im,
+        outcome.mission.navigation().sphere_function().exponent(),
+        outcome.critical["summary"].as_str().unwrap_or("not checked")
+    )
+    .unwrap();
+    writeln!(report, "| robot | outcome | time | steps | final distance | min clearance | Lyapunov non-increasing |").unwrap();
+    writeln!(report, "|---|---|---|---|---|---|---|").unwrap();
+    for r in &outcome.runs {
+        let s = &r.summary;
+        writeln!(
+            report,
+            "| {} | {:?} | {:.3} | {} | {:.2e} | {:.4} | {} |",
+            robot_label(&r.robot),
+            s.stop,
+            s.time,
+            s.accepted_steps,
+            s.final_distance,
+            s.min_clearance,
+            s.lyapunov.non_increasing
+        )
+        .unwrap();
+    }
+    writeln!(
+        report,
+        "\nSimulation wall time {:.3} s (all robots, in parallel); figures {:.2} s.\n",
+        outcome.seconds, figure_seconds
+    )
+    .unwrap();
+}
