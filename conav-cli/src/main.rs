@@ -2,11 +2,14 @@
 //! Everything numerical lives in the `conav` library.
 
 mod csv;
+mod demo_cmd;
 mod eval_cmd;
+mod figures_out;
 mod map_cmd;
+mod output;
 mod progress;
+mod simulate_cmd;
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -25,6 +28,10 @@ enum Command {
     Map(map_cmd::MapArgs),
     /// Evaluate T and T′ at the points of a CSV file (x,y rows), writing CSV to stdout.
     Eval(eval_cmd::EvalArgs),
+    /// Drive the scene's robots to its goal; write trajectories, a summary and figures.
+    Simulate(simulate_cmd::SimulateArgs),
+    /// Reproduce the paper's simulations: figures, trajectories and report.md (default out/demo).
+    Demo(demo_cmd::DemoArgs),
 }
 
 fn main() -> ExitCode {
@@ -32,6 +39,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Map(args) => map_cmd::run(&args),
         Command::Eval(args) => eval_cmd::run(&args),
+        Command::Simulate(args) => simulate_cmd::run(&args),
+        Command::Demo(args) => demo_cmd::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -40,11 +49,4 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
-}
-
-/// The scene argument shared by the commands.
-#[derive(clap::Args, Debug)]
-struct SceneArg {
-    /// Scene file (TOML).
-    scene: PathBuf,
 }

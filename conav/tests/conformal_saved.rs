@@ -299,11 +299,14 @@ fn wrong_lengths() {
         other => panic!("expected Inconsistent, got {:?}", other.err()),
     }
     // A node count that the arrays do not have.
-    let text = f.edited(|d| d["payload"]["boundaries"][0]["nodes"] = Value::from(128));
-    assert!(
-        matches!(f.load(&text), Err(LoadError::Inconsistent { .. })),
-        "nodes 128"
-    );
+    let text = f.edited(|d| {
+        let n = d["payload"]["boundaries"][0]["nodes"].as_u64().unwrap();
+        d["payload"]["boundaries"][0]["nodes"] = Value::from(2 * n);
+    });
+    match f.load(&text) {
+        Err(LoadError::Inconsistent { field, .. }) => assert_eq!(field, "boundaries[0].eta"),
+        other => panic!("expected Inconsistent, got {:?}", other.err()),
+    }
     // A stride that does not divide the node count.
     let text = f.edited(|d| d["payload"]["boundaries"][1]["stride"] = Value::from(3));
     match f.load(&text) {

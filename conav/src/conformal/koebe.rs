@@ -13,7 +13,10 @@
 
 use std::time::Instant;
 
+use rayon::prelude::*;
+
 use super::compact::{BoundaryCompaction, BoundaryData, CompactMap, Resampling};
+use super::neumann::LuCache;
 use super::nodes::{self, MAX_NODES, NodeCount};
 use super::simply::SimpleMap;
 use super::spectral::Spectral;
@@ -98,6 +101,10 @@ pub struct KoebeReport {
     pub resolution: Vec<f64>,
     /// Builds with doubled node counts after a failed resolution check.
     pub refinements: usize,
+    /// Dense LU factorisations in the final build, and solves answered instead by iterative
+    /// refinement with the previous sweep's factors (work counts).
+    pub factorizations: usize,
+    pub refined_solves: usize,
     /// Wall time of the whole build, all refinements included.
     pub build_seconds: f64,
 }
@@ -228,7 +235,7 @@ impl ComposedMap {
         loop {
             let probe = adaptive && refinements < params.max_refinements;
             let mut map = match iterate(domain, &curves, &counts, params, probe, observer)? {
-                Built::Map(map) => map,
+                Built::Map(map) => *map,
                 Built::Refine(new_counts) => {
                     counts = new_counts;
                     refinements += 1;
@@ -428,11 +435,15 @@ impl State {
                 self.dz[b].copy_from_slice(map.boundary_ds());
                 continue;
             }
-            for (z, dz) in self.z[b].iter_mut().zip(self.dz[b].iter_mut()) {
-                let (w, d) = map.eval(*z);
-                *z = w;
-                *dz *= d;
-            }
+            self.z[b]
+                .par_iter_mut()
+                .zip(self.dz[b].par_iter_mut())
+                .with_min_len(64)
+                .for_each(|(z, dz)| {
+                    let (w, d) = map.eval(*z);
+                    *z = w;
+                    *dz *= d;
+                });
         }
         for (i, p) in self.points.iter_mut().enumerate() {
             // The mapped obstacle's point goes to the centre of its new unit circle; keeping the
@@ -451,7 +462,7 @@ impl State {
 
 /// The outcome of one build at fixed node counts.
 enum Built {
-    Map(ComposedMap),
+    Map(Box<ComposedMap>),
     /// The resolution probe found under-resolved boundaries: rebuild with these counts.
     Refine(Vec<usize>),
 }
@@ -480,6 +491,7 @@ fn iterate(
         .unzip();
     let tangents = dz0.clone();
     let plans: Vec<Spectral> = counts.iter().map(|&n| Spectral::new(n)).collect();
+    let mut caches: Vec<LuCache> = counts.iter().map(|_| LuCache::default()).collect();
     let mut state = State {
         z: z0.clone(),
         dz: dz0,
@@ -497,13 +509,20 @@ fn iterate(
         let previous = state.z.clone();
         for step in (1..=m).chain(std::iter::once(0)) {
             let map = if step == 0 {
-                SimpleMap::interior(&state.z[0], &state.dz[0], state.center, &plans[0])
+                SimpleMap::interior_with(
+                    &state.z[0],
+                    &state.dz[0],
+                    state.center,
+                    &plans[0],
+                    &mut caches[0],
+                )
             } else {
-                SimpleMap::exterior(
+                SimpleMap::exterior_with(
                     &state.z[step],
                     &state.dz[step],
                     state.points[step - 1],
                     &plans[step],
+                    &mut caches[step],
                 )
             }
             .ok_or(KoebeError::SolveFailed {
@@ -606,6 +625,8 @@ fn iterate(
         c_spread,
         resolution,
         refinements: 0,
+        factorizations: caches.iter().map(|c| c.factorizations).sum(),
+        refined_solves: caches.iter().map(|c| c.reuses).sum(),
         build_seconds: 0.0,
     };
     // Every node; the trapezoidal weights h_b·η′ with h_b = 2π/n_b are formed by CompactMap
@@ -619,7 +640,7 @@ fn iterate(
         },
         &vec![1; m + 1],
     );
-    Ok(Built::Map(ComposedMap {
+    Ok(Built::Map(Box::new(ComposedMap {
         maps,
         compact,
         rotation,
@@ -628,7 +649,7 @@ fn iterate(
         boundary_images: images,
         boundary_derivs: derivs,
         report,
-    }))
+    })))
 }
 
 /// Least-squares circle through points (Kåsa's algebraic fit, exact for points on a circle),

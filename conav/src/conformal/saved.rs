@@ -10,7 +10,8 @@
 //!   "payload": {
 //!     "fingerprint": { "hash": "fnv1a64:…", "samples": [[x, y, …] per boundary] },
 //!     "report": { termination, sweeps, history, center, circles [[cx, cy, r]], circularity,
-//!                 c_spread, resolution, refinements, build_seconds },
+//!                 c_spread, resolution, refinements, factorizations, refined_solves,
+//!                 build_seconds },
 //!     "boundaries": [ { role, nodes n, stride, dropped_tail,
 //!                       eta, tangent, image, deriv: [x0, y0, x1, y1, …] (2n numbers) } ],
 //!     "agreement": { points, value, deriv }      the build's compact-vs-composed check
@@ -126,6 +127,8 @@ struct FileReport {
     c_spread: Option<f64>,
     resolution: Numbers,
     refinements: usize,
+    factorizations: usize,
+    refined_solves: usize,
     build_seconds: Option<f64>,
 }
 
@@ -367,6 +370,8 @@ fn payload_of(map: &ConformalMap) -> Result<Payload, SaveError> {
             c_spread: numbers("report.c_spread", [r.c_spread])?[0],
             resolution: numbers("report.resolution", r.resolution.iter().copied())?,
             refinements: r.refinements,
+            factorizations: r.factorizations,
+            refined_solves: r.refined_solves,
             build_seconds: numbers("report.build_seconds", [r.build_seconds])?[0],
         },
         boundaries,
@@ -499,6 +504,8 @@ fn decode(p: &Payload) -> Result<Decoded, LoadError> {
             c_spread: scalar("report.c_spread", r.c_spread)?,
             resolution: finite("report.resolution", &r.resolution)?,
             refinements: r.refinements,
+            factorizations: r.factorizations,
+            refined_solves: r.refined_solves,
             build_seconds: scalar("report.build_seconds", r.build_seconds)?,
         },
         nodes: Vec::new(),
