@@ -28,10 +28,9 @@ fn quadratic() -> ExactRegion {
     ExactRegion::new(ExactMap::Quadratic(C64::new(0.2, 0.1)), grid_holes(4))
 }
 
-fn temp_path(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("conav-saved-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir.join(name)
+/// A directory of this test process (`tag` keeps tests running in parallel apart).
+fn temp_dir(tag: &str) -> PathBuf {
+    std::env::temp_dir().join(format!("conav-saved-{tag}-{}", std::process::id()))
 }
 
 #[test]
@@ -51,10 +50,11 @@ fn answers_after_reload_are_bit_identical() {
         ),
     ] {
         let map = build(&ex);
-        let path = temp_path(&format!("{}.json", label.replace([' ', ','], "_")));
+        let dir = temp_dir("round-trip");
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        let path = dir.join(format!("{}.json", label.replace([' ', ','], "_")));
         map.save(&path).expect("saves");
-        let dir = path.parent().unwrap();
-        let leftovers: Vec<_> = std::fs::read_dir(dir)
+        let leftovers: Vec<_> = std::fs::read_dir(&dir)
             .unwrap()
             .filter_map(|e| e.ok())
             .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
@@ -114,7 +114,7 @@ fn answers_after_reload_are_bit_identical() {
             loaded.compact_report().kept_nodes(),
             loaded.compact_report().built_nodes()
         );
-        std::fs::remove_file(&path).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
 
@@ -340,7 +340,7 @@ fn wrong_lengths() {
 #[test]
 fn missing_file_is_an_io_error() {
     let f = Fixture::new();
-    let path = temp_path("does-not-exist.json");
+    let path = temp_dir("missing").join("does-not-exist.json");
     match ConformalMap::load(&path, &f.ex.region) {
         Err(e @ LoadError::Io { .. }) => assert!(e.to_string().contains("does-not-exist"), "{e}"),
         other => panic!("expected Io, got {:?}", other.err()),

@@ -2,18 +2,18 @@
 //!
 //! * [`spectral`] — FFT conjugation and differentiation of periodic samples.
 //! * [`neumann`] — Neumann-kernel Nyström discretisation and the Riemann–Hilbert solve.
-//! * [`agreement`] — the build's check of its compact evaluator against the composition.
 //! * [`barycentric`] — barycentric Cauchy formulas for values off the boundary.
-//! * [`cauchy`] — the same formula laid out for SIMD (the hot loop of every evaluation).
-//! * [`compact`] — T, T′ and a guess of T⁻¹ from the final boundary data (resampled).
 //! * [`simply`] — interior and exterior maps of one Jordan curve.
 //! * [`nodes`] — how many nodes each boundary gets.
-//! * [`fingerprint`] — a hash and samples of a region's geometry, for saved maps.
-//! * [`inverse`] — T⁻¹ by Newton's method from a w-plane Cauchy guess.
+//! * [`cauchy`] — the barycentric formula laid out for SIMD (the hot loop of every evaluation).
+//! * [`compact`] — T, T′ and a guess of T⁻¹ from the final boundary data (resampled).
 //! * [`koebe`] — the Koebe-type iteration composing simply connected maps (sweep and driver).
+//! * [`agreement`] — the build's check of its compact evaluator against the composition.
+//! * [`inverse`] — T⁻¹ by Newton's method from a w-plane Cauchy guess.
+//! * [`map`] — [`ConformalMap`]: the result on a validated region, behind `Transformation`.
+//! * [`fingerprint`] — a hash and samples of a region's geometry, for saved maps.
 //! * [`saved`] — saving and loading maps (versioned JSON with fingerprint and checksum).
 //! * [`timing`] — self-measurement of evaluation, control-query and inverse times.
-//! * [`map`] — [`ConformalMap`]: the result on a validated region, behind `Transformation`.
 
 pub mod agreement;
 pub mod barycentric;
