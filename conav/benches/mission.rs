@@ -21,8 +21,13 @@ fn scene() -> Scene {
 }
 
 fn build(scene: &Scene) -> ConformalMap {
-    ConformalMap::compute(&scene.region, scene.center, &KoebeParams::default(), &mut |_| {})
-        .unwrap_or_else(|e| panic!("{e}"))
+    ConformalMap::compute(
+        &scene.region,
+        scene.center,
+        &KoebeParams::default(),
+        &mut |_| {},
+    )
+    .unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn runs(c: &mut Criterion) {

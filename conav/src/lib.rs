@@ -17,9 +17,11 @@
 //! * [`scene`] — scene files (TOML) parsed into validated library types.
 //! * [`plot`] — figures (SVG and PNG).
 //! * [`mission`] — a scene's robots run to its goal on one map, with the checks of the result.
+//! * [`figures`] — the paper's figures (workspace, sphere world, first sweep, polar grid).
 
 pub mod conformal;
 pub mod control;
+pub mod figures;
 pub mod geometry;
 pub mod mission;
 pub mod navigation;

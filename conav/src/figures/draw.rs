@@ -1,0 +1,159 @@
+//! Pieces every figure shares: boundaries sampled densely, the sphere world's circles, robot
+//! trajectories with start and goal markers, and legend texts.
+
+use super::trajectory::densify;
+use crate::C64;
+use crate::geometry::Region;
+use crate::mission::RobotRun;
+use crate::plot::{Color, Figure, Fill, LegendKey, Marker, MarkerStyle, Stroke, palette};
+use crate::scene::{RobotModel, RobotSpec};
+use crate::transform::{BoundaryRole, SphereWorld};
+use std::f64::consts::TAU;
+
+/// Most points used to draw one boundary (the plot simplifies below a pixel anyway).
+const MAX_BOUNDARY_POINTS: usize = 8192;
+/// Points on a drawn circle.
+pub(crate) const CIRCLE_POINTS: usize = 720;
+
+/// The goal marker: a gold star.
+pub(crate) const GOAL_STYLE: MarkerStyle = MarkerStyle::new(Color::rgb(0xff, 0xc4, 0x00), 13.0);
+/// Size of start markers.
+const START_SIZE: f64 = 8.0;
+
+/// The boundary in `role` at as many equispaced parameter values as resolve it.
+pub(crate) fn boundary_points(region: &Region, role: BoundaryRole) -> Vec<C64> {
+    let n = region.shape(role).sample_count().min(MAX_BOUNDARY_POINTS);
+    let curve = region.boundary(role);
+    (0..n)
+        .map(|j| curve.point(TAU * j as f64 / n as f64))
+        .collect()
+}
+
+/// The outer boundary with its exterior shaded (draw first).
+pub(crate) fn workspace_exterior(fig: &mut Figure, region: &Region) {
+    fig.fill_outside(
+        &boundary_points(region, BoundaryRole::Outer),
+        Fill::EXTERIOR,
+    );
+}
+
+/// Every obstacle filled (draw over the level sets).
+pub(crate) fn workspace_obstacles(fig: &mut Figure, region: &Region) {
+    for i in 0..region.obstacle_count() {
+        fig.filled_closed_curve(
+            &boundary_points(region, BoundaryRole::Obstacle(i)),
+            Fill::OBSTACLE,
+        );
+    }
+}
+
+/// `n` points on the circle |w − c| = r.
+pub(crate) fn circle(c: C64, r: f64, n: usize) -> Vec<C64> {
+    (0..n)
+        .map(|j| c + C64::from_polar(r, TAU * j as f64 / n as f64))
+        .collect()
+}
+
+/// The unit circle with its exterior shaded (draw first).
+pub(crate) fn sphere_exterior(fig: &mut Figure) {
+    fig.fill_outside(
+        &circle(C64::new(0.0, 0.0), 1.0, CIRCLE_POINTS),
+        Fill::EXTERIOR,
+    );
+}
+
+/// The sphere world's disks filled.
+pub(crate) fn sphere_obstacles(fig: &mut Figure, world: &SphereWorld) {
+    for d in &world.obstacles {
+        fig.filled_closed_curve(&circle(d.center, d.radius, CIRCLE_POINTS), Fill::OBSTACLE);
+    }
+}
+
+/// A number as a label shows it: shortest round-trip form, Unicode minus.
+pub(crate) fn number(x: f64) -> String {
+    format!("{x}").replace('-', "−")
+}
+
+/// A point as "(x, y)".
+pub(crate) fn point(z: C64) -> String {
+    format!("({}, {})", number(z.re), number(z.im))
+}
+
+/// A legend text for a robot: its model and the parameters that distinguish it ("kinematic",
+/// "dynamic λ = 3.2", "kinematic, speed 0.5", gain K and mass m when not 1), and with
+/// `with_start` its start ("kinematic from (1, 0.6)").
+pub fn robot_label(robot: &RobotSpec, with_start: bool) -> String {
+    let mut label = match robot.model {
+        RobotModel::Kinematic => "kinematic".to_string(),
+        RobotModel::Dynamic => format!("dynamic λ = {}", number(robot.damping)),
+    };
+    if robot.model == RobotModel::Dynamic && robot.mass != 1.0 {
+        label += &format!(", m = {}", number(robot.mass));
+    }
+    if let Some(speed) = robot.speed {
+        label += &format!(", speed {}", number(speed));
+    }
+    if robot.gain != 1.0 {
+        label += &format!(", K = {}", number(robot.gain));
+    }
+    if with_start {
+        label += &format!(" from {}", point(robot.start));
+    }
+    label
+}
+
+/// The colour of `robots[i]`: `colors[i]` if given, else the palette's i-th colour.
+pub(crate) fn robot_color(colors: &[Color], i: usize) -> Color {
+    colors.get(i).copied().unwrap_or_else(|| palette(i))
+}
+
+/// Draws each run's trajectory (densified with pieces ≤ `max_length`, then carried through
+/// `carry`), a start marker per distinct start (the robot's colour, dark grey where several
+/// robots share it), the goal marker at `goal`, and the legend.
+pub(crate) fn runs(
+    fig: &mut Figure,
+    runs: &[RobotRun],
+    colors: &[Color],
+    max_length: f64,
+    carry: &dyn Fn(&[C64]) -> Vec<C64>,
+    goal: C64,
+) {
+    let distinct_starts = runs.iter().any(|r| r.robot.start != runs[0].robot.start);
+    for (k, run) in runs.iter().enumerate() {
+        let stroke = Stroke::new(robot_color(colors, k), 1.6);
+        let path = carry(&densify(&run.record.samples, max_length));
+        fig.polyline(&path, stroke).legend_entry(
+            robot_label(&run.robot, distinct_starts),
+            LegendKey::Line(stroke),
+        );
+    }
+    for (k, run) in runs.iter().enumerate() {
+        let shared = runs
+            .iter()
+            .filter(|r| r.robot.start == run.robot.start)
+            .count()
+            > 1;
+        let first = runs.iter().position(|r| r.robot.start == run.robot.start) == Some(k);
+        if !first {
+            continue;
+        }
+        let color = if shared {
+            Color::DARK_GREY
+        } else {
+            robot_color(colors, k)
+        };
+        let at = carry(&[run.robot.start])[0];
+        fig.marker(at, Marker::Circle, MarkerStyle::new(color, START_SIZE));
+    }
+    fig.marker(goal, Marker::Star, GOAL_STYLE);
+    if !runs.is_empty() {
+        fig.legend_entry(
+            "start",
+            LegendKey::Marker(
+                Marker::Circle,
+                MarkerStyle::new(Color::DARK_GREY, START_SIZE),
+            ),
+        );
+    }
+    fig.legend_entry("goal", LegendKey::Marker(Marker::Star, GOAL_STYLE));
+}
