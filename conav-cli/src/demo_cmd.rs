@@ -60,8 +60,15 @@ pub fn run(args: &DemoArgs) -> Result<()> {
 
     // Fig. 1: the first sweep of the iteration, and a polar grid and its image.
     let scene1 = load(&FIG1)?;
-    let (map1, t1) = timed_map(&scene1, FIG1.name)?;
-    crate::figures_out::add_sweep_figures(&mut staged, &scene1, &map1, "fig1")?;
+    let t = Instant::now();
+    let map1 = crate::figures_out::add_sweep_figures(
+        &mut staged,
+        &scene1,
+        &crate::map_cmd::params(&scene1, None),
+        "fig1",
+    )
+    .with_context(|| format!("building the map of {}", FIG1.name))?;
+    let t1 = t.elapsed().as_secs_f64();
     section_map(
         &mut report,
         "Fig. 1 scene (three obstacles)",

@@ -1,31 +1,97 @@
-//! Figures of a mission rendered in memory for a staged output directory.
+//! Figures of a map or a mission rendered in memory (SVG and PNG) for a staged output directory.
 
-use anyhow::Result;
-use conav::conformal::ConformalMap;
+use anyhow::{Context, Result};
+use conav::conformal::{ConformalMap, KoebeParams};
+use conav::figures::{
+    FigureSet, NavigationFigureParams, PolarGridParams, SweepParams, first_sweep, polar_grid,
+    sphere_world_figure, workspace_figure,
+};
 use conav::mission::{Mission, RobotRun};
+use conav::plot::Figure;
 use conav::scene::Scene;
 
 use crate::output::Staged;
 
-/// Adds the workspace and sphere-world figures (SVG and PNG) of a mission, file names
-/// prefixed with `prefix`.
-pub fn add_mission_figures(
-    _staged: &mut Staged,
-    _scene: &Scene,
-    _map: &ConformalMap,
-    _mission: &Mission<'_>,
-    _runs: &[RobotRun],
-    _prefix: &str,
-) -> Result<()> {
+fn name(prefix: &str, stem: &str) -> String {
+    if prefix.is_empty() {
+        stem.to_string()
+    } else {
+        format!("{prefix}-{stem}")
+    }
+}
+
+fn add_figure(staged: &mut Staged, file: &str, figure: &Figure) -> Result<()> {
+    staged.add(
+        format!("{file}.svg"),
+        figure
+            .to_svg_string()
+            .with_context(|| format!("drawing {file}"))?,
+    );
+    staged.add(
+        format!("{file}.png"),
+        figure
+            .to_png_bytes()
+            .with_context(|| format!("drawing {file}"))?,
+    );
     Ok(())
 }
 
-/// Adds the first-sweep and polar-grid figures of a map.
-pub fn add_sweep_figures(
-    _staged: &mut Staged,
+fn add_set(staged: &mut Staged, file: &str, set: &FigureSet) -> Result<()> {
+    let panel = set.panel();
+    staged.add(
+        format!("{file}.svg"),
+        panel
+            .to_svg_string()
+            .with_context(|| format!("drawing {file}"))?,
+    );
+    staged.add(
+        format!("{file}.png"),
+        panel
+            .to_png_bytes()
+            .with_context(|| format!("drawing {file}"))?,
+    );
+    Ok(())
+}
+
+/// The workspace figure (level sets of φ∘T, trajectories; the paper's Figs. 2 and 4) and the
+/// sphere-world figure (Fig. 3) of a mission.
+pub fn add_mission_figures(
+    staged: &mut Staged,
     _scene: &Scene,
     _map: &ConformalMap,
-    _prefix: &str,
+    mission: &Mission<'_>,
+    runs: &[RobotRun],
+    prefix: &str,
 ) -> Result<()> {
+    let params = NavigationFigureParams::default();
+    let nav = mission.navigation();
+    add_figure(
+        staged,
+        &name(prefix, "workspace"),
+        &workspace_figure(nav, runs, &params)?,
+    )?;
+    add_figure(
+        staged,
+        &name(prefix, "sphere-world"),
+        &sphere_world_figure(nav, runs, &params)?,
+    )?;
     Ok(())
+}
+
+/// The boundaries after each step of the first sweep (the paper's Fig. 1) and a polar grid
+/// with its image; returns the map built on the way.
+pub fn add_sweep_figures(
+    staged: &mut Staged,
+    scene: &Scene,
+    params: &KoebeParams,
+    prefix: &str,
+) -> Result<ConformalMap> {
+    let (map, sweep) = first_sweep(&scene.region, scene.center, params, &SweepParams::default())?;
+    add_set(staged, &name(prefix, "first-sweep"), &sweep)?;
+    add_set(
+        staged,
+        &name(prefix, "polar-grid"),
+        &polar_grid(&map, &PolarGridParams::default())?,
+    )?;
+    Ok(map)
 }

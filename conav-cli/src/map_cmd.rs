@@ -20,10 +20,32 @@ pub struct MapArgs {
     /// Expert override: nodes per boundary (even, 8 to 4096); disables automatic refinement.
     #[arg(long)]
     pub nodes: Option<usize>,
+    /// Also draw the boundaries after each step of the first sweep (the paper's Fig. 1) and a
+    /// polar grid with its image into this directory (SVG and PNG).
+    #[arg(long)]
+    pub figure: Option<PathBuf>,
 }
 
 pub fn run(args: &MapArgs) -> Result<()> {
     let scene = load_scene(&args.scene)?;
+    if let Some(dir) = &args.figure {
+        let mut staged = crate::output::Staged::default();
+        let map = crate::figures_out::add_sweep_figures(
+            &mut staged,
+            &scene,
+            &params(&scene, args.nodes),
+            "",
+        )
+        .with_context(|| format!("building the map of {}", args.scene.display()))?;
+        let written = staged.commit(dir)?;
+        if args.json {
+            println!("{}", report_json(map.report()));
+        } else {
+            print_summary(&scene, map.report());
+            println!("wrote {} figure files to {}", written.len(), dir.display());
+        }
+        return Ok(());
+    }
     let built = build_map(&scene, args.nodes);
     match built {
         Ok(map) => {
