@@ -169,3 +169,71 @@ fn eval_writes_csv_and_rejects_points_outside() {
     );
     assert!(out.stdout.is_empty(), "no partial CSV on error");
 }
+
+#[test]
+fn simulate_writes_trajectories_summary_and_figures() {
+    let dir = std::env::temp_dir().join(format!("conav-cli-{}-simulate", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = conav(&[
+        "simulate",
+        "scenes/paper-fig4.toml",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let csv = std::fs::read_to_string(dir.join("trajectories.csv")).expect("trajectories.csv");
+    assert!(csv.starts_with("run,t,x,y,vx,vy,phi\n"), "{}", &csv[..40]);
+    let runs: std::collections::BTreeSet<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(runs.into_iter().collect::<Vec<_>>(), vec!["0", "1", "2"]);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    for run in summary["runs"].as_array().unwrap() {
+        assert_eq!(run["reached_goal"], true, "{run}");
+        assert!(run["min_clearance"].as_f64().unwrap() > 0.0, "{run}");
+        assert!(run["final_distance"].as_f64().unwrap() <= 1e-6, "{run}");
+        for key in ["start", "time", "steps"] {
+            assert!(!run[key].is_null(), "summary lacks {key}: {run}");
+        }
+    }
+    for f in [
+        "workspace.svg",
+        "workspace.png",
+        "sphere-world.svg",
+        "sphere-world.png",
+    ] {
+        let len = std::fs::metadata(dir.join(f)).map(|m| m.len()).unwrap_or(0);
+        assert!(len > 1000, "{f}: {len} bytes");
+    }
+}
+
+#[test]
+fn failed_simulation_leaves_no_output() {
+    let scene = temp_file(
+        "simfail",
+        "scene.toml",
+        r#"
+[workspace]
+boundary = { shape = "circle", center = [0, 0], radius = 1 }
+[[obstacles]]
+shape = "circle"
+center = [0.5, 0]
+radius = 0.2
+[navigation]
+goal = [0, 0]
+"#,
+    );
+    let dir = scene.parent().unwrap().join("out");
+    let out = conav(&[
+        "simulate",
+        scene.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success(), "a scene without robots is an error");
+    assert!(stderr(&out).contains("robots"), "{}", stderr(&out));
+    assert!(!dir.exists(), "nothing may be written on failure");
+}
