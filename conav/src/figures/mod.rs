@@ -10,6 +10,43 @@
 //! * [`set`] — [`FigureSet`]: several figures owned together, drawn as a [`crate::plot::Panel`].
 //! * [`error`] — [`FigureError`].
 //! * `draw` (private) — boundaries, markers and labels shared by the figures.
+//!
+//! # Example
+//!
+//! ```
+//! use conav::conformal::{ConformalMap, KoebeParams};
+//! use conav::figures::*;
+//! use conav::mission::Mission;
+//! use conav::scene::Scene;
+//!
+//! let scene = Scene::from_toml_str(r#"
+//!     [workspace]
+//!     boundary = { shape = "ellipse", center = [0, 0], semi_axes = [1.5, 1.0] }
+//!     center = [0.0, 0.0]
+//!     [[obstacles]]
+//!     shape = "ellipse"
+//!     center = [0.5, 0.0]
+//!     semi_axes = [0.1, 0.3]
+//!     [navigation]
+//!     goal = [0.0, 0.0]
+//!     [[robots]]
+//!     model = "kinematic"
+//!     start = [1.0, 0.1]
+//! "#, "example")?;
+//! // The first-sweep panel comes with the map it recorded.
+//! let (map, sweep) = first_sweep(&scene.region, scene.center, &KoebeParams::default(), &SweepParams::default())?;
+//! assert_eq!(sweep.figures.len(), 1 + 2);
+//! let mission = Mission::from_scene(&map, &scene)?;
+//! let runs = mission.run()?;
+//! let params = NavigationFigureParams { grid: 120, ..Default::default() }.with_title("Workspace");
+//! let workspace = workspace_figure(mission.navigation(), &runs, &params)?;
+//! let sphere = sphere_world_figure(mission.navigation(), &runs, &params)?;
+//! let grid = polar_grid(&map, &PolarGridParams::default())?;
+//! assert!(workspace.to_svg_string()?.contains("kinematic"));
+//! assert!(sphere.to_png_bytes()?.len() > 0 && grid.panel().to_svg_string().is_ok());
+//! // Saving is the caller's: workspace.save(dir, "workspace"), sweep.save(dir, "sweep"), …
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 mod draw;
 pub mod error;

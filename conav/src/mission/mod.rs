@@ -7,6 +7,52 @@
 //! * [`outcome`] — [`RobotRun`] and [`RunSummary`]: one robot's record and its summary.
 //! * [`plan`] — [`Mission`]: the navigation function built once, robots run in parallel,
 //!   the critical-point check of the exponent.
+//!
+//! # Example
+//!
+//! ```
+//! use conav::conformal::{ConformalMap, KoebeParams};
+//! use conav::mission::Mission;
+//! use conav::navigation::CriticalPointParams;
+//! use conav::scene::Scene;
+//!
+//! let scene = Scene::from_toml_str(r#"
+//!     [workspace]
+//!     boundary = { shape = "ellipse", center = [0, 0], semi_axes = [1.5, 1.0] }
+//!     center = [0.0, 0.0]
+//!     [[obstacles]]
+//!     shape = "ellipse"
+//!     center = [0.5, 0.0]
+//!     semi_axes = [0.1, 0.3]
+//!     [navigation]
+//!     goal = [0.0, 0.0]
+//!     [[robots]]
+//!     model = "kinematic"
+//!     start = [1.0, 0.1]
+//!     [[robots]]
+//!     model = "dynamic"
+//!     start = [1.0, 0.1]
+//!     damping = 3.2
+//!     [[robots]]
+//!     model = "kinematic"
+//!     start = [1.0, 0.1]
+//!     speed = 0.5
+//! "#, "example")?;
+//! let map = ConformalMap::compute(&scene.region, scene.center, &KoebeParams::default(), &mut |_| {})?;
+//! let mut mission = Mission::from_scene(&map, &scene)?;
+//! let critical = mission.check_critical_points(&CriticalPointParams::default());
+//! assert!(critical.ok && critical.saddles.len() == 1);
+//! for run in mission.run()? {
+//!     let s = &run.summary;
+//!     assert!(s.reached_goal && s.min_clearance > 0.0 && s.lyapunov.non_increasing);
+//! }
+//! // Another goal: T is evaluated there once, the map is reused. Behind the obstacle, φ is
+//! // flat near 1 at the start (k = 6): the speed-normalised robot arrives in about 5 time
+//! // units, the plain kinematic and dynamic ones would need about 300 and 1000 (t_max 200).
+//! mission.set_goal(conav::C64::new(-0.6, 0.3))?;
+//! assert!(mission.run_robot(2)?.summary.verified());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod error;
 pub mod lyapunov;
