@@ -8,7 +8,7 @@ use anyhow::{Result, bail};
 use conav::transform::MapValue;
 
 use crate::csv::read_points;
-use crate::map_cmd::{build_map_for, load_scene};
+use crate::map_cmd::{load_scene, obtain_map};
 
 #[derive(clap::Args, Debug)]
 pub struct EvalArgs {
@@ -20,17 +20,41 @@ pub struct EvalArgs {
     /// Expert override: nodes per boundary.
     #[arg(long)]
     pub nodes: Option<usize>,
+    /// Use a map saved by `conav map --save` instead of building it.
+    #[arg(long)]
+    pub map: Option<PathBuf>,
+    /// Map back: the points are in the sphere world; print T⁻¹ and its derivative
+    /// (columns x,y,Tinvx,Tinvy,dTinvx,dTinvy).
+    #[arg(long)]
+    pub inverse: bool,
 }
 
 pub fn run(args: &EvalArgs) -> Result<()> {
     let scene = load_scene(&args.scene)?;
     let rows = read_points(&args.points)?;
-    let map = build_map_for(&scene, &args.scene, args.nodes)?;
+    let map = obtain_map(&scene, &args.scene, args.map.as_deref(), args.nodes)?;
     let zs: Vec<_> = rows.iter().map(|&(_, z)| z).collect();
-    let values = map.eval_batch(&zs);
+    let values: Vec<Result<MapValue, String>> = if args.inverse {
+        map.eval_inverse_batch(&zs)
+            .into_iter()
+            .map(|r| {
+                r.map(|v| MapValue { w: v.z, dw: v.dz })
+                    .map_err(|e| e.to_string())
+            })
+            .collect()
+    } else {
+        map.eval_batch(&zs)
+            .into_iter()
+            .map(|r| r.map_err(|e| e.to_string()))
+            .collect()
+    };
     // Everything is evaluated before anything is written: a bad row leaves no partial output.
     let mut out = String::with_capacity(64 * rows.len() + 32);
-    out.push_str("x,y,Tx,Ty,dTx,dTy\n");
+    out.push_str(if args.inverse {
+        "x,y,Tinvx,Tinvy,dTinvx,dTinvy\n"
+    } else {
+        "x,y,Tx,Ty,dTx,dTy\n"
+    });
     for ((line, z), value) in rows.iter().zip(values) {
         match value {
             Ok(MapValue { w, dw }) => {

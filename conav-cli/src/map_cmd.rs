@@ -3,7 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use conav::conformal::{ConformalMap, KoebeError, KoebeParams, KoebeReport, MapError, NodeCount};
+use conav::conformal::{
+    ConformalMap, KoebeError, KoebeParams, KoebeReport, MapError, NodeCount, Timing,
+};
 use conav::scene::Scene;
 use conav::transform::BoundaryRole;
 use serde_json::{Value, json};
@@ -20,6 +22,10 @@ pub struct MapArgs {
     /// Expert override: nodes per boundary (even, 8 to 4096); disables automatic refinement.
     #[arg(long)]
     pub nodes: Option<usize>,
+    /// Save the built map to this file (versioned JSON with the geometry's fingerprint), for
+    /// `--map` on `eval` and `simulate`.
+    #[arg(long)]
+    pub save: Option<PathBuf>,
     /// Also draw the boundaries after each step of the first sweep (the paper's Fig. 1) and a
     /// polar grid with its image into this directory (SVG and PNG).
     #[arg(long)]
@@ -49,10 +55,27 @@ pub fn run(args: &MapArgs) -> Result<()> {
     let built = build_map(&scene, args.nodes);
     match built {
         Ok(map) => {
+            if let Some(file) = &args.save {
+                map.save(file)
+                    .with_context(|| format!("saving the map to {}", file.display()))?;
+            }
+            let timing = measure(&scene, &map)?;
             if args.json {
-                println!("{}", report_json(map.report()));
+                let mut v = report_json(map.report());
+                v["eval_ns"] = json!(timing.eval_ns);
+                v["checked_eval_ns"] = json!(timing.checked_eval_ns);
+                v["query_ns"] = json!(timing.query_ns);
+                v["inverse_ns"] = json!(timing.inverse_ns);
+                println!("{v}");
             } else {
                 print_summary(&scene, map.report());
+                println!(
+                    "on this machine: (T, T′) {:.0} ns, with the inside check {:.0} ns, control query {:.0} ns, inverse {:.0} ns (medians)",
+                    timing.eval_ns, timing.checked_eval_ns, timing.query_ns, timing.inverse_ns
+                );
+                if let Some(file) = &args.save {
+                    println!("saved the map to {}", file.display());
+                }
             }
             Ok(())
         }
@@ -68,6 +91,34 @@ pub fn run(args: &MapArgs) -> Result<()> {
 
 pub fn load_scene(path: &Path) -> Result<Scene> {
     Scene::load(path).map_err(anyhow::Error::from)
+}
+
+/// Times evaluation and a control query on this machine (goal: the scene's, else z_c).
+fn measure(scene: &Scene, map: &ConformalMap) -> Result<Timing> {
+    let goal = scene
+        .navigation
+        .map(|n| n.goal)
+        .unwrap_or(map.report().center);
+    let k = scene
+        .navigation
+        .map(|n| n.k)
+        .unwrap_or(conav::scene::DEFAULT_K);
+    let k = conav::mission::exponent_from_spec(k)?;
+    conav::conformal::timing::measure(map, goal, k).context("measuring evaluation time")
+}
+
+/// The scene's map: loaded from `saved` (checked against the scene's geometry) or built.
+pub fn obtain_map(
+    scene: &Scene,
+    path: &Path,
+    saved: Option<&Path>,
+    nodes: Option<usize>,
+) -> Result<ConformalMap> {
+    match saved {
+        Some(file) => ConformalMap::load(file, &scene.region)
+            .with_context(|| format!("loading the map {} for {}", file.display(), path.display())),
+        None => build_map_for(scene, path, nodes),
+    }
 }
 
 /// Iteration parameters from the scene, with an optional command-line node override.

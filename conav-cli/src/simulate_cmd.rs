@@ -12,7 +12,7 @@ use conav::scene::{RobotModel, Scene};
 use conav::transform::BoundaryRole;
 use serde_json::{Value, json};
 
-use crate::map_cmd::{build_map_for, load_scene};
+use crate::map_cmd::{load_scene, obtain_map};
 use crate::output::Staged;
 
 #[derive(clap::Args, Debug)]
@@ -25,6 +25,9 @@ pub struct SimulateArgs {
     /// Expert override: nodes per boundary.
     #[arg(long)]
     pub nodes: Option<usize>,
+    /// Use a map saved by `conav map --save` instead of building it.
+    #[arg(long)]
+    pub map: Option<PathBuf>,
 }
 
 pub fn run(args: &SimulateArgs) -> Result<()> {
@@ -35,7 +38,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             args.scene.display()
         );
     }
-    let map = build_map_for(&scene, &args.scene, args.nodes)?;
+    let map = obtain_map(&scene, &args.scene, args.map.as_deref(), args.nodes)?;
     let outcome = simulate(&scene, &map, &args.scene)?;
     let mut staged = Staged::default();
     staged.add("trajectories.csv", trajectories_csv(&outcome.runs));

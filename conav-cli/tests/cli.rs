@@ -237,3 +237,111 @@ goal = [0, 0]
     assert!(stderr(&out).contains("robots"), "{}", stderr(&out));
     assert!(!dir.exists(), "nothing may be written on failure");
 }
+
+#[test]
+fn saved_map_gives_identical_answers_inverse_round_trips_and_mismatch_is_refused() {
+    let dir = std::env::temp_dir().join(format!("conav-cli-{}-saved", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("fig2.map.json");
+    let out = conav(&[
+        "map",
+        "scenes/paper-fig2.toml",
+        "--json",
+        "--save",
+        file.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in ["eval_ns", "query_ns"] {
+        let ns = v[key].as_f64().unwrap_or(f64::NAN);
+        assert!(ns > 0.0 && ns.is_finite(), "{key} = {ns}");
+    }
+    let pts = temp_file("saved", "points.csv", "x,y\n0.3,0.2\n1.0,0.6\n-0.2,-0.9\n");
+    let built = conav(&[
+        "eval",
+        "scenes/paper-fig2.toml",
+        "--points",
+        pts.to_str().unwrap(),
+    ]);
+    let loaded = conav(&[
+        "eval",
+        "scenes/paper-fig2.toml",
+        "--points",
+        pts.to_str().unwrap(),
+        "--map",
+        file.to_str().unwrap(),
+    ]);
+    assert!(
+        built.status.success() && loaded.status.success(),
+        "{}",
+        stderr(&loaded)
+    );
+    assert_eq!(
+        built.stdout, loaded.stdout,
+        "a reloaded map must answer bit-identically"
+    );
+
+    // T⁻¹(T(z)) = z through the CLI.
+    let text = String::from_utf8(built.stdout).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|f| f.parse().unwrap()).collect())
+        .collect();
+    let ws: String = rows
+        .iter()
+        .map(|r| format!("{},{}\n", r[2], r[3]))
+        .collect();
+    let wfile = temp_file("saved", "w.csv", &ws);
+    let inv = conav(&[
+        "eval",
+        "scenes/paper-fig2.toml",
+        "--points",
+        wfile.to_str().unwrap(),
+        "--inverse",
+        "--map",
+        file.to_str().unwrap(),
+    ]);
+    assert!(inv.status.success(), "{}", stderr(&inv));
+    let inv_text = String::from_utf8(inv.stdout).unwrap();
+    for (line, r) in inv_text.lines().skip(1).zip(&rows) {
+        let v: Vec<f64> = line.split(',').map(|f| f.parse().unwrap()).collect();
+        let err = (v[2] - r[0]).hypot(v[3] - r[1]);
+        assert!(
+            err < 1e-10,
+            "round trip error {err:.2e} for ({}, {})",
+            r[0],
+            r[1]
+        );
+    }
+
+    let wrong = conav(&[
+        "eval",
+        "scenes/paper-fig4.toml",
+        "--points",
+        pts.to_str().unwrap(),
+        "--map",
+        file.to_str().unwrap(),
+    ]);
+    assert!(
+        !wrong.status.success(),
+        "a map of another scene must be refused"
+    );
+    assert!(
+        stderr(&wrong).contains("another geometry"),
+        "{}",
+        stderr(&wrong)
+    );
+    let truncated = dir.join("truncated.json");
+    let bytes = std::fs::read(&file).unwrap();
+    std::fs::write(&truncated, &bytes[..bytes.len() / 2]).unwrap();
+    let bad = conav(&[
+        "eval",
+        "scenes/paper-fig2.toml",
+        "--points",
+        pts.to_str().unwrap(),
+        "--map",
+        truncated.to_str().unwrap(),
+    ]);
+    assert!(!bad.status.success(), "a truncated map must be refused");
+}
