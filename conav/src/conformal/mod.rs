@@ -2,7 +2,6 @@
 //!
 //! * [`spectral`] — FFT conjugation and differentiation of periodic samples.
 //! * [`neumann`] — Neumann-kernel Nyström discretisation and the Riemann–Hilbert solve.
-//! * [`barycentric`] — barycentric Cauchy formulas for values off the boundary.
 //! * [`simply`] — interior and exterior maps of one Jordan curve.
 //! * [`nodes`] — how many nodes each boundary gets.
 //! * [`cauchy`] — the barycentric formula laid out for SIMD (the hot loop of every evaluation).
@@ -16,7 +15,6 @@
 //! * [`timing`] — self-measurement of evaluation, control-query and inverse times.
 
 pub mod agreement;
-pub mod barycentric;
 pub mod cauchy;
 pub mod compact;
 pub mod fingerprint;

@@ -10,14 +10,14 @@
 //!   T(η(s)) = e^{iψ(s)},  ψ = arg(η − z_c) − υ,  T′(∞) = e^{c}
 //! ```
 //!
-//! Off the boundary both maps are evaluated by barycentric Cauchy formulas ([`Barycentric`]):
+//! Off the boundary both maps are evaluated by barycentric Cauchy formulas ([`CauchySum`]):
 //! the interior map directly from its boundary values; the exterior map after the inversion
 //! ζ = 1/(z − z_c), which turns the exterior into a bounded domain, applied to the function
 //! H = (z − z_c)/T(z) = e^{−c}e^{f}, holomorphic and non-zero there (H(∞) = e^{−c}).
 //! Boundary values of derivatives come from the chain rule and one spectral derivative of the
 //! smooth periodic function υ, never from differentiating node positions.
 
-use super::barycentric::Barycentric;
+use super::cauchy::CauchySum;
 use super::neumann::{LuCache, solve_riemann_hilbert};
 use super::spectral::Spectral;
 use crate::C64;
@@ -36,7 +36,7 @@ pub enum Side {
 pub struct SimpleMap {
     side: Side,
     center: C64,
-    bary: Barycentric,
+    bary: CauchySum,
     boundary: Vec<C64>,
     boundary_ds: Vec<C64>,
     scale: f64,
@@ -75,7 +75,7 @@ impl SimpleMap {
             boundary_ds.push(w_s);
             derivs.push(w_s / deta[j]);
         }
-        let bary = Barycentric::new(eta.to_vec(), deta.to_vec(), boundary.clone(), derivs);
+        let bary = CauchySum::new(eta, deta, &boundary, &derivs);
         Some(SimpleMap {
             side: Side::Interior,
             center,
@@ -130,7 +130,7 @@ impl SimpleMap {
             h_vals.push(h);
             h_derivs.push(h_s / dz);
         }
-        let bary = Barycentric::new(zeta, dzeta, h_vals, h_derivs);
+        let bary = CauchySum::new(&zeta, &dzeta, &h_vals, &h_derivs);
         Some(SimpleMap {
             side: Side::Exterior,
             center,
