@@ -3,9 +3,8 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use conav::conformal::{
-    ConformalMap, KoebeError, KoebeParams, KoebeReport, MapError, NodeCount, Timing,
-};
+use conav::conformal::{ConformalMap, KoebeError, KoebeParams, KoebeReport, MapError, NodeCount};
+use conav::mission::Timing;
 use conav::scene::Scene;
 use conav::transform::BoundaryRole;
 use serde_json::{Value, json};
@@ -104,7 +103,7 @@ fn measure(scene: &Scene, map: &ConformalMap) -> Result<Timing> {
         .map(|n| n.k)
         .unwrap_or(conav::scene::DEFAULT_K);
     let k = conav::mission::exponent_from_spec(k)?;
-    conav::conformal::timing::measure(map, goal, k).context("measuring evaluation time")
+    conav::mission::timing::measure(map, goal, k).context("measuring evaluation time")
 }
 
 /// The scene's map: loaded from `saved` (checked against the scene's geometry) or built.

@@ -295,7 +295,7 @@ fn checked_eval_agrees_with_point_location_on_a_grid() {
 
 #[test]
 fn self_measurement_reports_every_operation() {
-    use conav::conformal::timing;
+    use conav::mission::timing;
     let ex = pole_sum(4);
     let map = build(&ex);
     let start = std::time::Instant::now();

@@ -12,7 +12,6 @@
 //! * [`map`] — [`ConformalMap`]: the result on a validated region, behind `Transformation`.
 //! * [`fingerprint`] — a hash and samples of a region's geometry, for saved maps.
 //! * [`saved`] — saving and loading maps (versioned JSON with fingerprint and checksum).
-//! * [`timing`] — self-measurement of evaluation, control-query and inverse times.
 
 pub mod agreement;
 pub mod cauchy;
@@ -26,7 +25,6 @@ pub mod nodes;
 pub mod saved;
 pub mod simply;
 pub mod spectral;
-pub mod timing;
 
 pub use agreement::{Agreement, AgreementParams, CompactReport};
 pub use compact::{BoundaryCompaction, CompactMap, Resampling};
@@ -35,4 +33,3 @@ pub use koebe::{ComposedMap, Domain, KoebeError, KoebeParams, KoebeReport, Progr
 pub use map::{ConformalMap, MapError};
 pub use nodes::NodeCount;
 pub use saved::{LoadError, SaveError};
-pub use timing::{Timing, TimingParams};

@@ -7,6 +7,7 @@
 //! * [`outcome`] — [`RobotRun`] and [`RunSummary`]: one robot's record and its summary.
 //! * [`plan`] — [`Mission`]: the navigation function built once, robots run in parallel,
 //!   the critical-point check of the exponent.
+//! * [`timing`] — self-measurement of (T, T′), control-query and inverse times on this machine.
 //!
 //! # Example
 //!
@@ -59,6 +60,7 @@ pub mod lyapunov;
 pub mod outcome;
 pub mod params;
 pub mod plan;
+pub mod timing;
 
 pub use error::{MissionError, RobotError};
 pub use lyapunov::LyapunovCheck;
@@ -67,3 +69,4 @@ pub use params::{
     DEFAULT_LYAPUNOV_RTOL, DEFAULT_SLOWDOWN_FRACTION, MissionParams, exponent_from_spec,
 };
 pub use plan::Mission;
+pub use timing::{Timing, TimingParams};

@@ -20,8 +20,8 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use super::map::ConformalMap;
 use crate::C64;
+use crate::conformal::ConformalMap;
 use crate::control::{ControlError, DEFAULT_GAIN, Kinematic};
 use crate::navigation::{NavigationError, PulledBack};
 use crate::transform::{Location, Transformation};
