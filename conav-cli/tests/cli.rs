@@ -345,3 +345,52 @@ fn saved_map_gives_identical_answers_inverse_round_trips_and_mismatch_is_refused
     ]);
     assert!(!bad.status.success(), "a truncated map must be refused");
 }
+
+#[test]
+fn demo_writes_the_papers_figures_and_report() {
+    let dir = std::env::temp_dir().join(format!("conav-cli-{}-demo", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = conav(&["demo", "--out", dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    for stem in [
+        "fig1-first-sweep",
+        "fig1-polar-grid",
+        "fig2-workspace",
+        "fig2-sphere-world",
+        "fig4-workspace",
+    ] {
+        for ext in ["svg", "png"] {
+            let len = std::fs::metadata(dir.join(format!("{stem}.{ext}")))
+                .map(|m| m.len())
+                .unwrap_or(0);
+            assert!(len > 1000, "{stem}.{ext}: {len} bytes");
+        }
+    }
+    let report = std::fs::read_to_string(dir.join("report.md")).expect("report.md");
+    for needle in [
+        "5.4675e-14",
+        "3.0234e-14",
+        "GoalReached",
+        "no spurious minimum",
+    ] {
+        assert!(report.contains(needle), "report.md lacks {needle:?}");
+    }
+    assert!(
+        !report.contains("TimeLimit") && !report.contains("Stalled"),
+        "every demo robot must arrive:\n{report}"
+    );
+    for name in ["fig2-summary.json", "fig4-summary.json"] {
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join(name)).unwrap()).unwrap();
+        assert_eq!(
+            v["map"]["sweeps"].as_u64(),
+            Some(7),
+            "{name}: the paper reports 7 sweeps"
+        );
+        for run in v["runs"].as_array().unwrap() {
+            assert_eq!(run["reached_goal"], true, "{name}: {run}");
+            assert_eq!(run["lyapunov"]["non_increasing"], true, "{name}: {run}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
