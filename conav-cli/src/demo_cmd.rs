@@ -46,6 +46,7 @@ const FIG4: Shipped = Shipped {
 
 pub fn run(args: &DemoArgs) -> Result<()> {
     let started = Instant::now();
+    let mut progress = crate::progress::StepProgress::new(3);
     let mut staged = Staged::default();
     let mut report = String::new();
     writeln!(report, "# conav demo report\n").unwrap();
@@ -59,6 +60,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     .unwrap();
 
     // Fig. 1: the first sweep of the iteration, and a polar grid and its image.
+    progress.step("Fig. 1: first sweep and polar grid");
     let scene1 = load(&FIG1)?;
     let t = Instant::now();
     let map1 = crate::figures_out::add_sweep_figures(
@@ -87,6 +89,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         ),
         (&FIG4, "fig4", "Second simulation (Fig. 4): dynamic robots"),
     ] {
+        progress.step(title);
         let scene = load(shipped)?;
         let (map, seconds) = timed_map(&scene, shipped.name)?;
         let outcome = simulate(&scene, &map, std::path::Path::new(shipped.name))?;
@@ -117,6 +120,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         started.elapsed().as_secs_f64()
     )
     .unwrap();
+    progress.finish();
     staged.add("report.md", report);
     let written = staged.commit(&args.out)?;
     println!(

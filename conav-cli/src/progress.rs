@@ -47,3 +47,52 @@ impl BuildProgress {
         }
     }
 }
+
+/// A bar over the named steps of a longer job (the demo), drawn only on a terminal and only
+/// once the job has run for a second.
+pub struct StepProgress {
+    started: Instant,
+    bar: Option<ProgressBar>,
+    enabled: bool,
+    total: u64,
+    done: u64,
+}
+
+impl StepProgress {
+    pub fn new(total: u64) -> Self {
+        StepProgress {
+            started: Instant::now(),
+            bar: None,
+            enabled: std::io::stderr().is_terminal(),
+            total,
+            done: 0,
+        }
+    }
+
+    /// Marks the previous step done and names the next one.
+    pub fn step(&mut self, next: &str) {
+        if !self.enabled {
+            return;
+        }
+        if self.bar.is_none() && self.started.elapsed() > Duration::from_secs(1) {
+            let bar = ProgressBar::new(self.total);
+            bar.set_style(
+                ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} [{elapsed}]")
+                    .expect("valid template"),
+            );
+            bar.set_position(self.done);
+            self.bar = Some(bar);
+        }
+        if let Some(bar) = &self.bar {
+            bar.set_position(self.done);
+            bar.set_message(next.to_string());
+        }
+        self.done += 1;
+    }
+
+    pub fn finish(&mut self) {
+        if let Some(bar) = self.bar.take() {
+            bar.finish_and_clear();
+        }
+    }
+}
