@@ -6,7 +6,8 @@
 //! * [`nodes`] — how many nodes each boundary gets.
 //! * [`cauchy`] — the barycentric formula laid out for SIMD (the hot loop of every evaluation).
 //! * [`compact`] — T, T′ and a guess of T⁻¹ from the final boundary data (resampled).
-//! * [`koebe`] — the Koebe-type iteration composing simply connected maps (sweep and driver).
+//! * [`koebe`] — the Koebe-type iteration: parameters, report, errors, the driver and `ComposedMap`.
+//! * `sweep` (private) — one build at fixed node counts: carried state, sweeps, probe, circle fits.
 //! * [`agreement`] — the build's check of its compact evaluator against the composition.
 //! * [`inverse`] — T⁻¹ by Newton's method from a w-plane Cauchy guess.
 //! * [`map`] — [`ConformalMap`]: the result on a validated region, behind `Transformation`.
@@ -25,6 +26,7 @@ pub mod nodes;
 pub mod saved;
 pub mod simply;
 pub mod spectral;
+mod sweep;
 
 pub use agreement::{Agreement, AgreementParams, CompactReport};
 pub use compact::{BoundaryCompaction, CompactMap, Resampling};
