@@ -1,5 +1,7 @@
-//! [`CauchySum`]: the barycentric Cauchy formula of [`super::barycentric`] laid out for SIMD —
-//! the hot loop of every map evaluation.
+//! [`CauchySum`]: the barycentric Cauchy formula laid out for SIMD — the hot loop of every map
+//! evaluation. Unlike the plain trapezoidal Cauchy integral (O(1) error within a node spacing
+//! of Γ), the quotient form stays accurate up to the boundary: the quadrature errors of
+//! numerator and denominator cancel (MATH-NOTES: 1e-15 down to 1e-8 from Γ).
 //!
 //! ```text
 //! c_j = 1/(η_j − z),   F(z) ≈ Σ_j (w_j F_j) c_j / Σ_j w_j c_j,   F′(z) ≈ Σ_j (w_j F′_j) c_j / Σ_j w_j c_j
