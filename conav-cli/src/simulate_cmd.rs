@@ -8,7 +8,7 @@ use anyhow::{Context, Result, bail};
 use conav::conformal::ConformalMap;
 use conav::mission::{Mission, RobotRun};
 use conav::navigation::CriticalPointParams;
-use conav::scene::{RobotModel, Scene};
+use conav::scene::Scene;
 use conav::transform::BoundaryRole;
 use serde_json::{Value, json};
 
@@ -163,20 +163,9 @@ pub fn summary_json(scene: &Scene, map: &ConformalMap, outcome: &Outcome<'_>) ->
     })
 }
 
+/// The robot as the figures' legends name it ("dynamic λ = 3.2 from (−1, 0.1)").
 pub fn robot_label(robot: &conav::scene::RobotSpec) -> String {
-    match robot.model {
-        RobotModel::Kinematic => match robot.speed {
-            Some(v) => format!(
-                "kinematic (speed {v}) from ({}, {})",
-                robot.start.re, robot.start.im
-            ),
-            None => format!("kinematic from ({}, {})", robot.start.re, robot.start.im),
-        },
-        RobotModel::Dynamic => format!(
-            "dynamic λ = {} from ({}, {})",
-            robot.damping, robot.start.re, robot.start.im
-        ),
-    }
+    conav::figures::robot_label(robot, true)
 }
 
 fn print_outcome(scene: &Scene, runs: &[RobotRun]) {
