@@ -8,26 +8,18 @@
 //!   letter C, raw and speed-normalised (target: ≤ 25 µs).
 
 use conav::C64;
-use conav::conformal::{ConformalMap, KoebeParams};
 use conav::control::{Kinematic, SpeedProfile};
 use conav::mission::Mission;
 use conav::scene::Scene;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
-fn scene() -> Scene {
-    let path = format!("{}/../scenes/paper-fig2.toml", env!("CARGO_MANIFEST_DIR"));
-    Scene::load(&path).unwrap_or_else(|e| panic!("{e}"))
-}
+#[path = "../tests/support/mod.rs"]
+mod support;
+use support::default_map as build;
 
-fn build(scene: &Scene) -> ConformalMap {
-    ConformalMap::compute(
-        &scene.region,
-        scene.center,
-        &KoebeParams::default(),
-        &mut |_| {},
-    )
-    .unwrap_or_else(|e| panic!("{e}"))
+fn scene() -> Scene {
+    support::shipped_scene("paper-fig2.toml")
 }
 
 fn runs(c: &mut Criterion) {

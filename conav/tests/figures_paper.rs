@@ -2,29 +2,16 @@
 //! directory `conav-figures` for inspection), with one polyline per trajectory, the contour
 //! levels drawn, and the panels holding the expected number of figures.
 
-use conav::conformal::{ConformalMap, KoebeParams};
+use conav::conformal::KoebeParams;
 use conav::figures::*;
 use conav::mission::{Mission, RobotRun};
 use conav::plot::{Color, Figure, palette};
-use conav::scene::Scene;
 use resvg::tiny_skia::Pixmap;
 use resvg::usvg;
 use std::path::PathBuf;
 
-fn load(name: &str) -> Scene {
-    let path = format!("{}/../scenes/{name}", env!("CARGO_MANIFEST_DIR"));
-    Scene::load(&path).unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn build(scene: &Scene) -> ConformalMap {
-    ConformalMap::compute(
-        &scene.region,
-        scene.center,
-        &KoebeParams::default(),
-        &mut |_| {},
-    )
-    .unwrap_or_else(|e| panic!("{e}"))
-}
+mod support;
+use support::{default_map as build, shipped_scene as load};
 
 fn out_dir() -> PathBuf {
     let dir = std::env::temp_dir().join("conav-figures");

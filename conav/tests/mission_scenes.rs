@@ -3,27 +3,15 @@
 //! critical-point check, and moving the goal reuses the map.
 
 use conav::C64;
-use conav::conformal::{ConformalMap, KoebeParams};
+use conav::conformal::ConformalMap;
 use conav::mission::{Mission, RobotRun};
 use conav::navigation::CriticalPointParams;
 use conav::scene::{RobotModel, RobotSpec, Scene};
 use conav::sim::StopReason;
 use conav::transform::{Location, Transformation};
 
-fn load(name: &str) -> Scene {
-    let path = format!("{}/../scenes/{name}", env!("CARGO_MANIFEST_DIR"));
-    Scene::load(&path).unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn build(scene: &Scene) -> ConformalMap {
-    ConformalMap::compute(
-        &scene.region,
-        scene.center,
-        &KoebeParams::default(),
-        &mut |_| {},
-    )
-    .unwrap_or_else(|e| panic!("{e}"))
-}
+mod support;
+use support::{default_map as build, shipped_scene as load};
 
 fn describe(run: &RobotRun) -> String {
     let s = &run.summary;

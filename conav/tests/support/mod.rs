@@ -2,7 +2,9 @@
 #![allow(dead_code)]
 
 use conav::C64;
+use conav::conformal::{ConformalMap, KoebeParams};
 use conav::geometry::Curve;
+use conav::scene::Scene;
 
 /// A univalent function φ with φ′ and φ″, used to build exact test domains φ(Ω).
 #[derive(Clone, Copy, Debug)]
@@ -156,4 +158,21 @@ impl Rng {
             }
         }
     }
+}
+
+/// A shipped scene by file name (`"paper-fig2.toml"`).
+pub fn shipped_scene(name: &str) -> Scene {
+    let path = format!("{}/../scenes/{name}", env!("CARGO_MANIFEST_DIR"));
+    Scene::load(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The scene's map with default parameters.
+pub fn default_map(scene: &Scene) -> ConformalMap {
+    ConformalMap::compute(
+        &scene.region,
+        scene.center,
+        &KoebeParams::default(),
+        &mut |_| {},
+    )
+    .unwrap_or_else(|e| panic!("{e}"))
 }
