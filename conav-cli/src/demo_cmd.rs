@@ -104,8 +104,6 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         let figures_started = Instant::now();
         crate::figures_out::add_mission_figures(
             &mut staged,
-            &scene,
-            &map,
             &outcome.mission,
             &outcome.runs,
             prefix,

@@ -57,8 +57,6 @@ fn add_set(staged: &mut Staged, file: &str, set: &FigureSet) -> Result<()> {
 /// sphere-world figure (Fig. 3) of a mission.
 pub fn add_mission_figures(
     staged: &mut Staged,
-    _scene: &Scene,
-    _map: &ConformalMap,
     mission: &Mission<'_>,
     runs: &[RobotRun],
     prefix: &str,
