@@ -62,6 +62,68 @@ pub enum ShapeError {
         arc_half_length: f64,
         half_width: f64,
     },
+    #[error("{shape}: {count} distinct vertices; a closed curve needs at least 3")]
+    TooFewVertices { shape: &'static str, count: usize },
+    #[error(
+        "{shape}: needs Fourier frequencies up to {needed}, more than the {max} the conformal \
+         engine resolves; the rounding (corner_radius) is too small for the size of the curve"
+    )]
+    TooManyFrequencies {
+        shape: &'static str,
+        needed: usize,
+        max: usize,
+    },
+    #[error(
+        "{shape}: {samples} samples do not resolve the curve (spectral tail {tail:.1e}); it is \
+         too rough or nearly singular"
+    )]
+    Unresolved {
+        shape: &'static str,
+        samples: usize,
+        tail: f64,
+    },
+    #[error(
+        "polygon: edge {from} → {to} crosses edge {other_from} → {other_to} near ({x:.6}, {y:.6}); \
+         the vertices must trace a simple polygon",
+        x = .point.re, y = .point.im
+    )]
+    PolygonSelfIntersection {
+        from: usize,
+        to: usize,
+        other_from: usize,
+        other_to: usize,
+        point: C64,
+    },
+    #[error("polygon: vertices[{index}] repeats vertices[{previous}] ({x}, {y})", x = .point.re, y = .point.im)]
+    RepeatedVertex {
+        index: usize,
+        previous: usize,
+        point: C64,
+    },
+    #[error("{shape}: the vertices enclose no area (they are collinear)")]
+    ZeroArea { shape: &'static str },
+    #[error(
+        "{shape}: cannot be offset by {distance}: its radius of curvature is only \
+         {radius_of_curvature:.4} near ({x:.6}, {y:.6}), so the offset curve would have a cusp; \
+         reduce robot_radius or round that bend more",
+        x = .point.re, y = .point.im
+    )]
+    OffsetCusp {
+        shape: &'static str,
+        distance: f64,
+        radius_of_curvature: f64,
+        point: C64,
+    },
+    #[error(
+        "{shape}: corner_radius = {corner_radius} is more than half the shortest edge \
+         ({edge_length:.6}, from vertex {from}); the roundings of neighbouring corners would overlap"
+    )]
+    CornerRadiusTooLarge {
+        shape: &'static str,
+        corner_radius: f64,
+        edge_length: f64,
+        from: usize,
+    },
 }
 
 /// A boundary named by its role and its shape kind, displayed as `obstacles[1] (ellipse)`.

@@ -6,6 +6,10 @@
 //!
 //! * [`circle`], [`ellipse`], [`polar`], [`fourier`], [`inverted_ellipse`], [`letter_c`] —
 //!   the shapes, each validating its parameters.
+//! * [`smooth`] — [`SmoothCurve`], a dense trigonometric polynomial: Gaussian-smoothed
+//!   polylines and interpolated samples, the form of every boundary not given by a formula.
+//! * [`polygon`] — rounded polygons (corner radius → smoothing width).
+//! * [`offset`] — curves moved along their normal (robot radius), refusing cusps.
 //! * [`shape`] — [`Shape`], the enum over all shapes.
 //! * [`mod@orientation`] — signed area, [`Orientation`], and [`Oriented`] (a curve, maybe reversed).
 //! * [`bounding_box`] — axis-aligned boxes.
@@ -28,11 +32,14 @@ pub mod inverted_ellipse;
 pub mod letter_c;
 pub mod locate;
 mod nearest;
+pub mod offset;
 pub mod orientation;
 pub mod polar;
+pub mod polygon;
 mod polyline;
 pub mod region;
 pub mod shape;
+pub mod smooth;
 mod validate;
 
 pub use bounding_box::BoundingBox;
@@ -47,10 +54,13 @@ pub use inverted_ellipse::InvertedEllipse;
 pub use letter_c::LetterC;
 pub use locate::{NEAR_SEGMENTS, ON_BOUNDARY_TOL};
 pub use nearest::Foot;
+pub use offset::offset;
 pub use orientation::{AREA_NODES, Direction, Orientation, Oriented, orientation, signed_area};
 pub use polar::{Polar, RadiusTerm};
+pub use polygon::rounded_polygon;
 pub use region::{Gap, Region};
 pub use shape::{MAX_SAMPLES, MIN_SAMPLES, Shape};
+pub use smooth::SmoothCurve;
 
 /// A smooth closed curve γ: [0, 2π) → ℂ with exact first and second derivatives.
 pub trait Curve: Send + Sync + std::fmt::Debug {

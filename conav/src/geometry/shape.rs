@@ -1,6 +1,6 @@
 //! [`Shape`]: the closed curves a scene can name, as one enum dispatching [`Curve`].
 
-use super::{Circle, Curve, Ellipse, Fourier, InvertedEllipse, LetterC, Polar};
+use super::{Circle, Curve, Ellipse, Fourier, InvertedEllipse, LetterC, Polar, SmoothCurve};
 use crate::C64;
 
 /// Any of the built-in shapes.
@@ -12,6 +12,8 @@ pub enum Shape {
     Fourier(Fourier),
     InvertedEllipse(InvertedEllipse),
     LetterC(LetterC),
+    /// A rounded polygon, SVG path, grid contour or offset curve (its kind says which).
+    Smooth(SmoothCurve),
 }
 
 /// Fewest polyline points used to sample a boundary for validation and point location.
@@ -22,7 +24,8 @@ pub const MAX_SAMPLES: usize = 1 << 16;
 
 impl Shape {
     /// The scene-file name of the shape: `circle`, `ellipse`, `polar`, `fourier`,
-    /// `inverted_ellipse` or `letter_c`.
+    /// `inverted_ellipse`, `letter_c`, or for smooth curves the kind they came from
+    /// (`polygon`, `svg`, `occupancy contour`, or the kind of a curve that was offset).
     pub fn kind(&self) -> &'static str {
         match self {
             Shape::Circle(_) => "circle",
@@ -31,6 +34,7 @@ impl Shape {
             Shape::Fourier(_) => "fourier",
             Shape::InvertedEllipse(_) => "inverted_ellipse",
             Shape::LetterC(_) => "letter_c",
+            Shape::Smooth(c) => c.kind(),
         }
     }
 
@@ -43,6 +47,7 @@ impl Shape {
             Shape::Circle(_) | Shape::Ellipse(_) => 0.0,
             Shape::Polar(p) => 32.0 * f64::from(p.max_frequency()),
             Shape::Fourier(f) => 32.0 * f64::from(f.max_frequency()),
+            Shape::Smooth(c) => 32.0 * c.max_frequency() as f64,
             Shape::InvertedEllipse(e) => {
                 let [a, b] = e.semi_axes();
                 MIN_SAMPLES as f64 * (a / b).max(b / a) / 4.0
@@ -64,6 +69,7 @@ macro_rules! dispatch {
             Shape::Fourier($c) => $body,
             Shape::InvertedEllipse($c) => $body,
             Shape::LetterC($c) => $body,
+            Shape::Smooth($c) => $body,
         }
     };
 }
@@ -97,3 +103,9 @@ macro_rules! impl_from {
     )*};
 }
 impl_from!(Circle, Ellipse, Polar, Fourier, InvertedEllipse, LetterC);
+
+impl From<SmoothCurve> for Shape {
+    fn from(curve: SmoothCurve) -> Self {
+        Shape::Smooth(curve)
+    }
+}

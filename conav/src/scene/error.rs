@@ -61,23 +61,44 @@ pub enum SceneProblem {
     },
     #[error("{0}")]
     Geometry(#[source] GeometryError),
+    /// The region is invalid only once grown by the robot radius.
+    #[error(
+        "with workspace.robot_radius = {robot_radius} (obstacles grown and the boundary shrunk \
+         by it): {error}; the robot does not fit — reduce robot_radius or move the boundaries apart"
+    )]
+    Grown {
+        robot_radius: f64,
+        #[source]
+        error: GeometryError,
+    },
     #[error(
         "{field} ({x}, {y}) is {place}; it must lie strictly inside the workspace",
-        x = .point.re, y = .point.im, place = describe(.location, .boundary)
+        x = .point.re, y = .point.im, place = describe(.location, .boundary, *.robot_radius)
     )]
     Placement {
         field: String,
         point: C64,
         location: Location,
         boundary: BoundaryName,
+        /// Set when the region is grown by a robot radius.
+        robot_radius: Option<f64>,
     },
 }
 
-fn describe(location: &Location, boundary: &BoundaryName) -> String {
-    match location {
-        Location::Inside => "inside the workspace".to_string(),
+fn describe(location: &Location, boundary: &BoundaryName, robot_radius: Option<f64>) -> String {
+    let place = match location {
+        Location::Inside => return "inside the workspace".to_string(),
         Location::OnBoundary(_) => format!("on {boundary}"),
         Location::Outside(crate::transform::BoundaryRole::Outer) => format!("beyond {boundary}"),
         Location::Outside(_) => format!("inside {boundary}"),
+    };
+    match (robot_radius, location) {
+        (None, _) => place,
+        (Some(r), Location::Outside(crate::transform::BoundaryRole::Outer)) => {
+            format!("{place} shrunk by the robot radius {r} (too close to it for the robot)")
+        }
+        (Some(r), _) => {
+            format!("{place} grown by the robot radius {r} (too close to it for the robot)")
+        }
     }
 }

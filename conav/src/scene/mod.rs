@@ -14,9 +14,11 @@
 //! center = [0.0, 0.0]   # optional map centre z_c (default: Region::default_center)
 //! tolerance = 1e-13     # optional stopping tolerance of the map iteration
 //! nodes = 512           # optional expert override: nodes per boundary, power of two, 16..=4096
+//! robot_radius = 0.15   # optional: plan for a disk robot of this radius (obstacles grown,
+//!                       # boundary shrunk by it; starts and goal must clear them by it)
 //!
 //! [[obstacles]]         # any number
-//! shape = "letter_c"    # circle | ellipse | polar | fourier | inverted_ellipse | letter_c
+//! shape = "letter_c"    # circle | ellipse | polar | fourier | inverted_ellipse | letter_c | polygon
 //! center = [-0.4, -0.5]
 //! radius = 0.25
 //! half_width = 0.07
@@ -44,7 +46,9 @@
 //! `polar {center, radius = [[k, a_k, b_k], …]}` (r(t) = a₀ + Σ a_k cos kt + b_k sin kt, the
 //! k = 0 row gives a₀), `fourier {coefficients = [[k, re, im], …]}` (γ = Σ c_k e^{ikt}),
 //! `inverted_ellipse {center, semi_axes, angle?}`,
-//! `letter_c {center, radius, half_width, opening, angle?}`; see [`crate::geometry`] for what
+//! `letter_c {center, radius, half_width, opening, angle?}`,
+//! `polygon {vertices = [[x, y], …], corner_radius}` (simple polygon, corners rounded to about
+//! `corner_radius`, at most half the shortest edge); see [`crate::geometry`] for what
 //! each parameter means.
 
 pub mod error;

@@ -10,7 +10,7 @@ use super::error::{SceneError, SceneProblem};
 use super::shapes::to_shape;
 use super::spec::{ModelName, RobotTable, SceneFile, ShapeTable, parse_table};
 use crate::C64;
-use crate::geometry::{BoundaryName, Region};
+use crate::geometry::{BoundaryName, Region, Shape, offset};
 use crate::transform::{BoundaryRole, Location};
 use std::path::Path;
 
@@ -36,6 +36,9 @@ pub const MAX_NODES: usize = crate::conformal::nodes::MAX_NODES;
 pub struct Scene {
     /// The workspace; `region.shape(role).kind()` names each boundary's shape.
     pub region: Region,
+    /// The robot radius r (`workspace.robot_radius`): `region` is then the free space of the
+    /// robot's centre — every obstacle grown by r, the outer boundary shrunk by r.
+    pub robot_radius: Option<f64>,
     /// The map centre z_c (`workspace.center`), strictly inside the workspace; `None`: use
     /// [`Region::default_center`].
     pub center: Option<C64>,
@@ -154,12 +157,20 @@ impl Scene {
             .enumerate()
             .map(|(i, raw)| shape(raw, &format!("obstacles[{i}]")))
             .collect::<Result<Vec<_>, _>>()?;
-        let region = Region::new(outer, obstacles).map_err(SceneProblem::Geometry)?;
+        let robot_radius = file
+            .workspace
+            .robot_radius
+            .map(|r| positive("workspace.robot_radius", r))
+            .transpose()?;
+        let region = match robot_radius {
+            None => Region::new(outer, obstacles).map_err(SceneProblem::Geometry)?,
+            Some(r) => grown_region(outer, obstacles, r)?,
+        };
 
         let workspace = &file.workspace;
         let center = workspace
             .center
-            .map(|c| inside(&region, "workspace.center", c))
+            .map(|c| inside(&region, robot_radius, "workspace.center", c))
             .transpose()?;
         let tolerance = workspace
             .tolerance
@@ -178,7 +189,7 @@ impl Scene {
             .navigation
             .as_ref()
             .map(|nav| -> Result<_, SceneProblem> {
-                let goal = inside(&region, "navigation.goal", nav.goal)?;
+                let goal = inside(&region, robot_radius, "navigation.goal", nav.goal)?;
                 let k = nav.k.unwrap_or(DEFAULT_K);
                 finite("navigation.k", k)?;
                 in_range("navigation.k", k, k >= 1.0, "must be ≥ 1")?;
@@ -191,7 +202,7 @@ impl Scene {
             .enumerate()
             .map(|(i, raw)| {
                 let robot: RobotTable = parse_table(raw, &format!("robots[{i}]"), text)?;
-                to_robot(&region, i, &robot)
+                to_robot(&region, robot_radius, i, &robot)
             })
             .collect::<Result<Vec<_>, _>>()?;
         let simulation = match &file.simulation {
@@ -206,6 +217,7 @@ impl Scene {
         };
         Ok(Self {
             region,
+            robot_radius,
             center,
             tolerance,
             nodes,
@@ -216,7 +228,31 @@ impl Scene {
     }
 }
 
-fn to_robot(region: &Region, i: usize, robot: &RobotTable) -> Result<RobotSpec, SceneProblem> {
+/// The region of a robot of radius `r`: obstacles grown and the outer boundary shrunk by r.
+fn grown_region(outer: Shape, obstacles: Vec<Shape>, r: f64) -> Result<Region, SceneProblem> {
+    let grow = |shape: &Shape, field: String, distance: f64| -> Result<Shape, SceneProblem> {
+        offset(shape, shape.kind(), distance)
+            .map(Shape::from)
+            .map_err(|error| SceneProblem::Shape { field, error })
+    };
+    let outer = grow(&outer, "workspace.boundary".to_string(), -r)?;
+    let obstacles = obstacles
+        .iter()
+        .enumerate()
+        .map(|(i, o)| grow(o, format!("obstacles[{i}]"), r))
+        .collect::<Result<Vec<_>, _>>()?;
+    Region::new(outer, obstacles).map_err(|error| SceneProblem::Grown {
+        robot_radius: r,
+        error,
+    })
+}
+
+fn to_robot(
+    region: &Region,
+    robot_radius: Option<f64>,
+    i: usize,
+    robot: &RobotTable,
+) -> Result<RobotSpec, SceneProblem> {
     let field = |name: &str| format!("robots[{i}].{name}");
     let model = match robot.model {
         ModelName::Kinematic => RobotModel::Kinematic,
@@ -238,7 +274,7 @@ fn to_robot(region: &Region, i: usize, robot: &RobotTable) -> Result<RobotSpec, 
     in_range(&field("damping"), damping, damping >= 0.0, "must be ≥ 0")?;
     Ok(RobotSpec {
         model,
-        start: inside(region, &field("start"), robot.start)?,
+        start: inside(region, robot_radius, &field("start"), robot.start)?,
         gain: positive(&field("gain"), robot.gain.unwrap_or(DEFAULT_GAIN))?,
         mass: positive(&field("mass"), robot.mass.unwrap_or(DEFAULT_MASS))?,
         damping,
@@ -290,7 +326,13 @@ fn positive(field: &str, value: f64) -> Result<f64, SceneProblem> {
 }
 
 /// A point that must lie strictly inside the workspace.
-fn inside(region: &Region, field: &str, [x, y]: [f64; 2]) -> Result<C64, SceneProblem> {
+/// With a robot radius, the region is the grown one and messages say so.
+fn inside(
+    region: &Region,
+    robot_radius: Option<f64>,
+    field: &str,
+    [x, y]: [f64; 2],
+) -> Result<C64, SceneProblem> {
     finite(&format!("{field}[0]"), x)?;
     finite(&format!("{field}[1]"), y)?;
     let point = C64::new(x, y);
@@ -302,6 +344,7 @@ fn inside(region: &Region, field: &str, [x, y]: [f64; 2]) -> Result<C64, ScenePr
                 point,
                 location,
                 boundary: name_in(region, role),
+                robot_radius,
             })
         }
     }

@@ -6,7 +6,7 @@ use super::spec::ShapeTable;
 use crate::C64;
 use crate::geometry::{
     Circle, Ellipse, Fourier, FourierTerm, InvertedEllipse, LetterC, Polar, RadiusTerm, Shape,
-    ShapeError,
+    ShapeError, rounded_polygon,
 };
 
 /// Largest |k| accepted for a Fourier or polar term (far beyond anything resolvable).
@@ -67,6 +67,15 @@ pub(crate) fn to_shape(table: &ShapeTable, field: &str) -> Result<Shape, ScenePr
         } => InvertedEllipse::new(point(*center), *semi_axes, *angle)
             .map_err(tag)?
             .into(),
+        ShapeTable::Polygon {
+            vertices,
+            corner_radius,
+        } => {
+            let vertices: Vec<C64> = vertices.iter().map(|&v| point(v)).collect();
+            rounded_polygon(&vertices, *corner_radius)
+                .map_err(tag)?
+                .into()
+        }
         ShapeTable::LetterC {
             center,
             radius,

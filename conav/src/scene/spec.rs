@@ -32,6 +32,7 @@ pub(crate) struct WorkspaceTable {
     pub center: Option<[f64; 2]>,
     pub tolerance: Option<f64>,
     pub nodes: Option<i64>,
+    pub robot_radius: Option<f64>,
 }
 
 /// A shape, `shape = "…"` selecting the kind; angles in radians.
@@ -62,6 +63,11 @@ pub(crate) enum ShapeTable {
         semi_axes: [f64; 2],
         #[serde(default)]
         angle: f64,
+    },
+    /// `vertices = [[x, y], …]`, corners rounded to about `corner_radius`.
+    Polygon {
+        vertices: Vec<[f64; 2]>,
+        corner_radius: f64,
     },
     LetterC {
         center: [f64; 2],

@@ -176,3 +176,23 @@ pub fn default_map(scene: &Scene) -> ConformalMap {
     )
     .unwrap_or_else(|e| panic!("{e}"))
 }
+
+/// The largest distance of T(z) from the image circle over `per_boundary` equispaced points of
+/// every boundary — between the nodes, unlike the report's circularity (measured at them).
+pub fn boundary_residual(map: &ConformalMap, per_boundary: usize) -> f64 {
+    use conav::transform::BoundaryRole;
+    let region = map.region();
+    let mut worst: f64 = 0.0;
+    for role in region.roles() {
+        let (center, radius) = match role {
+            BoundaryRole::Outer => (C64::new(0.0, 0.0), 1.0),
+            BoundaryRole::Obstacle(i) => (map.circles()[i].center, map.circles()[i].radius),
+        };
+        for j in 0..per_boundary {
+            let t = std::f64::consts::TAU * (j as f64 + 0.37) / per_boundary as f64;
+            let w = map.eval_unchecked(region.boundary(role).point(t)).w;
+            worst = worst.max(((w - center).norm() - radius).abs());
+        }
+    }
+    worst
+}

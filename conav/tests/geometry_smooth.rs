@@ -1,0 +1,148 @@
+//! Rounded polygons and robot-radius offsets: the engine maps them to near machine precision,
+//! and scene errors say what the robot radius did.
+
+mod support;
+
+use conav::C64;
+use conav::geometry::Shape;
+use conav::scene::{Scene, SceneProblem};
+use conav::transform::BoundaryRole;
+use support::{boundary_residual, default_map};
+
+/// A 10 × 7 room (rounded corners) with a rectangular desk, an L-shaped partition and a pillar.
+const ROOM: &str = r#"
+[workspace]
+boundary = { shape = "polygon", vertices = [[0, 0], [10, 0], [10, 7], [0, 7]], corner_radius = 0.3 }
+
+[[obstacles]]
+shape = "polygon"
+vertices = [[2, 2], [4, 2], [4, 3], [2, 3]]
+corner_radius = 0.1
+
+[[obstacles]]
+shape = "polygon"
+vertices = [[6, 1], [8, 1], [8, 4], [7.5, 4], [7.5, 1.5], [6, 1.5]]
+corner_radius = 0.1
+
+[[obstacles]]
+shape = "circle"
+center = [3, 5.5]
+radius = 0.5
+
+[navigation]
+goal = [1, 1]
+"#;
+
+#[test]
+fn rounded_polygons_map_to_circles_between_the_nodes() {
+    let scene = Scene::from_toml_str(ROOM, "room.toml").unwrap_or_else(|e| panic!("{e}"));
+    let map = default_map(&scene);
+    let report = map.report();
+    assert!(report.converged(), "{report:?}");
+    let residual = boundary_residual(&map, 4000);
+    eprintln!(
+        "rounded polygons: {} sweeps, change {:.2e}, circularity {:.2e}, residual between nodes \
+         {residual:.2e}, nodes {:?}",
+        report.sweeps,
+        report.change(),
+        report.max_circularity(),
+        report.nodes
+    );
+    assert!(report.max_circularity() < 1e-12);
+    assert!(residual < 1e-10, "boundary residual {residual:.3e}");
+}
+
+#[test]
+fn robot_radius_grows_circles_exactly() {
+    let text = r#"
+[workspace]
+robot_radius = 0.1
+boundary = { shape = "circle", center = [0, 0], radius = 2 }
+[[obstacles]]
+shape = "circle"
+center = [0.7, 0.2]
+radius = 0.3
+[[obstacles]]
+shape = "ellipse"
+center = [-0.8, -0.3]
+semi_axes = [0.5, 0.25]
+"#;
+    let scene = Scene::from_toml_str(text, "grown.toml").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(scene.robot_radius, Some(0.1));
+    let region = &scene.region;
+    for j in 0..100 {
+        let t = j as f64 * 0.0628;
+        let outer = region.boundary(BoundaryRole::Outer).point(t).norm();
+        let hole =
+            (region.boundary(BoundaryRole::Obstacle(0)).point(t) - C64::new(0.7, 0.2)).norm();
+        assert!((outer - 1.9).abs() < 1e-13 && (hole - 0.4).abs() < 1e-13);
+    }
+    assert!(matches!(
+        region.shape(BoundaryRole::Obstacle(1)),
+        Shape::Smooth(_)
+    ));
+    assert_eq!(region.shape(BoundaryRole::Obstacle(1)).kind(), "ellipse");
+    let map = default_map(&scene);
+    assert!(boundary_residual(&map, 2000) < 1e-10);
+}
+
+fn error_of(text: &str) -> (String, SceneProblem) {
+    let error = Scene::from_toml_str(text, "grown.toml").expect_err("accepted");
+    (error.to_string(), *error.problem)
+}
+
+#[test]
+fn robot_radius_errors_say_what_grew() {
+    let base = r#"
+[workspace]
+robot_radius = 0.2
+boundary = { shape = "circle", center = [0, 0], radius = 2 }
+[[obstacles]]
+shape = "circle"
+center = [0.5, 0]
+radius = 0.3
+[[obstacles]]
+shape = "circle"
+center = [-0.5, 0]
+radius = 0.3
+"#;
+    // Gap 0.4 between the circles: closed by two radii of 0.2.
+    let (message, problem) = error_of(base);
+    assert!(matches!(problem, SceneProblem::Grown { .. }), "{message}");
+    assert!(
+        message.contains("robot_radius = 0.2") && message.contains("obstacles[0]"),
+        "{message}"
+    );
+
+    let apart = base.replace("[-0.5, 0]", "[-1.2, 0]");
+    let with_goal = format!("{apart}\n[navigation]\ngoal = [0.5, 0.45]\n");
+    let (message, _) = error_of(&with_goal);
+    assert!(
+        message.contains("navigation.goal (0.5, 0.45) is inside obstacles[0] (circle) grown by the robot radius 0.2"),
+        "{message}"
+    );
+    let near_wall = format!("{apart}\n[navigation]\ngoal = [1.85, 0]\n");
+    let (message, _) = error_of(&near_wall);
+    assert!(
+        message.contains("shrunk by the robot radius 0.2"),
+        "{message}"
+    );
+
+    let cusp = r#"
+[workspace]
+robot_radius = 0.3
+boundary = { shape = "ellipse", center = [0, 0], semi_axes = [2, 0.7] }
+"#;
+    let (message, problem) = error_of(cusp);
+    assert!(matches!(problem, SceneProblem::Shape { .. }), "{message}");
+    assert!(
+        message.contains("workspace.boundary") && message.contains("cusp"),
+        "{message}"
+    );
+    let negative = base.replace("robot_radius = 0.2", "robot_radius = -1");
+    assert!(
+        error_of(&negative)
+            .0
+            .contains("workspace.robot_radius = -1 must be positive")
+    );
+}
