@@ -10,7 +10,7 @@
 //! The products w_j F_j and w_j F′_j are formed once. Nodes are stored in blocks of [`LANES`]
 //! (structure of arrays inside a block), each lane with its own accumulators, and the lanes
 //! are added in a fixed order at the end. The summation order is therefore fixed by the data,
-//! not by the instruction set: the AVX2 path (chosen at run time on x86-64) and the portable
+//! not by the instruction set: the AVX2 and AVX-512 paths (chosen at run time on x86-64) and the portable
 //! path give bit-identical results, and no operation is fused (Rust never contracts a·b + c).
 //! The last block is padded with far-away nodes of weight zero, which add exact zeros.
 //!
@@ -49,6 +49,8 @@ enum Kernel {
     Portable,
     #[cfg(target_arch = "x86_64")]
     Avx2,
+    #[cfg(target_arch = "x86_64")]
+    Avx512,
 }
 
 /// A holomorphic function and its derivative from boundary nodes, weights η′(s_j)·h_b, values
@@ -199,6 +201,9 @@ impl CauchySum {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `Kernel::Avx2` is only chosen after `is_x86_feature_detected!("avx2")`.
             Kernel::Avx2 => unsafe { sums_avx2(&self.blocks, z) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `Kernel::Avx512` is only chosen after `is_x86_feature_detected!("avx512f")`.
+            Kernel::Avx512 => unsafe { sums_avx512(&self.blocks, z) },
         }
     }
 
@@ -228,8 +233,13 @@ impl CauchySum {
 
 fn detect() -> Kernel {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        return Kernel::Avx2;
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            return Kernel::Avx512;
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            return Kernel::Avx2;
+        }
     }
     Kernel::Portable
 }
@@ -237,6 +247,12 @@ fn detect() -> Kernel {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn sums_avx2(blocks: &[Block], z: C64) -> Sums {
+    sums(blocks, z)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn sums_avx512(blocks: &[Block], z: C64) -> Sums {
     sums(blocks, z)
 }
 
@@ -268,5 +284,51 @@ fn sums(blocks: &[Block], z: C64) -> Sums {
         f: C64::new(total(&acc[2]), total(&acc[3])),
         d: C64::new(total(&acc[4]), total(&acc[5])),
         close2: close2.iter().fold(0.0, |m, &v| m.max(v)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every kernel this CPU can run gives the portable loop's bits.
+    #[test]
+    fn kernels_are_bit_identical() {
+        let n = 203;
+        let node = |j: usize| C64::from_polar(1.0 + 0.1 * (j as f64).sin(), 0.031 * j as f64);
+        let nodes: Vec<C64> = (0..n).map(node).collect();
+        let weights: Vec<C64> = (0..n).map(|j| node(j + 7) * 0.03).collect();
+        let values: Vec<C64> = (0..n).map(|j| node(3 * j) * 0.5).collect();
+        let derivs: Vec<C64> = (0..n).map(|j| node(5 * j + 1)).collect();
+        let mut sum = CauchySum::new(&nodes, &weights, &values, &derivs);
+        let mut kernels = vec![Kernel::Portable];
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                kernels.push(Kernel::Avx2);
+            }
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                kernels.push(Kernel::Avx512);
+            }
+        }
+        for z in [
+            C64::new(0.1, 0.2),
+            C64::new(-0.7, 0.4),
+            C64::new(0.99, 0.01),
+        ] {
+            let answers: Vec<CauchyValue> = kernels
+                .iter()
+                .map(|&kernel| {
+                    sum.kernel = kernel;
+                    sum.eval_located(z)
+                })
+                .collect();
+            for (kernel, answer) in kernels.iter().zip(&answers) {
+                let bits = |v: C64| (v.re.to_bits(), v.im.to_bits());
+                assert_eq!(bits(answer.value), bits(answers[0].value), "{kernel:?}");
+                assert_eq!(bits(answer.deriv), bits(answers[0].deriv), "{kernel:?}");
+                assert_eq!(answer.closeness.to_bits(), answers[0].closeness.to_bits());
+            }
+        }
     }
 }
