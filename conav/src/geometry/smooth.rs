@@ -209,7 +209,7 @@ impl SmoothCurve {
     ) -> Result<Self, ShapeError> {
         let n = samples.len();
         assert!(
-            n >= 8 && n % 2 == 0,
+            n >= 8 && n.is_multiple_of(2),
             "from_samples needs an even count ≥ 8, got {n}"
         );
         let mut spectrum = samples.to_vec();
