@@ -15,6 +15,17 @@ pub const MIN_GAP_RELATIVE: f64 = 1e-6;
 /// An obstacle smaller than this fraction of the region's diameter is rejected as a unit mistake.
 pub const MIN_SIZE_RELATIVE: f64 = 1e-6;
 
+/// Largest accepted |x| or |y| of any boundary point (far beyond any unit system's workspace;
+/// squares of larger numbers approach overflow in the numerics).
+pub const MAX_COORDINATE: f64 = 1e12;
+/// Smallest accepted size (bounding-box diagonal) of a workspace.
+pub const MIN_EXTENT: f64 = 1e-6;
+/// Largest accepted size of a workspace.
+pub const MAX_EXTENT: f64 = 1e9;
+/// Largest accepted distance from the origin, in workspace sizes: beyond it rounding of the
+/// coordinates (1e-16 × distance) exceeds 1e-10 of the size.
+pub const MAX_OFFSET_RELATIVE: f64 = 1e6;
+
 /// |γ′(t)| below this fraction of the mean speed counts as a degenerate parametrisation.
 pub const DEGENERATE_SPEED_RELATIVE: f64 = 1e-8;
 
@@ -221,6 +232,11 @@ pub enum GeometryError {
         min_gap: f64,
         points: [C64; 2],
     },
+    #[error("{boundary}: absurd scale: {detail}; check the units")]
+    AbsurdScale {
+        boundary: BoundaryName,
+        detail: String,
+    },
     #[error(
         "{boundary} is too small: its size {size:.3e} is below {MIN_SIZE_RELATIVE:e} × the \
          region diameter {region_diameter:.3e}; check the units"
@@ -239,7 +255,8 @@ impl GeometryError {
             GeometryError::NotFinite { boundary, .. }
             | GeometryError::DegenerateDerivative { boundary, .. }
             | GeometryError::SelfIntersection { boundary, .. }
-            | GeometryError::TooSmall { boundary, .. } => *boundary,
+            | GeometryError::TooSmall { boundary, .. }
+            | GeometryError::AbsurdScale { boundary, .. } => *boundary,
             GeometryError::CrossesOuter { obstacle, .. }
             | GeometryError::OutsideOuter { obstacle, .. } => *obstacle,
             GeometryError::ObstaclesOverlap { first, .. }

@@ -46,8 +46,8 @@ pub use bounding_box::BoundingBox;
 pub use circle::Circle;
 pub use ellipse::Ellipse;
 pub use error::{
-    BoundaryName, DEGENERATE_SPEED_RELATIVE, GeometryError, MIN_GAP_RELATIVE, MIN_SIZE_RELATIVE,
-    ShapeError,
+    BoundaryName, DEGENERATE_SPEED_RELATIVE, GeometryError, MAX_COORDINATE, MAX_EXTENT,
+    MAX_OFFSET_RELATIVE, MIN_EXTENT, MIN_GAP_RELATIVE, MIN_SIZE_RELATIVE, ShapeError,
 };
 pub use fourier::{Fourier, FourierTerm};
 pub use inverted_ellipse::InvertedEllipse;

@@ -41,7 +41,9 @@ impl Region {
     /// `obstacles[i]` is [`BoundaryRole::Obstacle`]`(i)`) are holes in it. Shapes may come in
     /// either orientation.
     ///
-    /// Errors, checked in this order and naming the boundary: non-finite samples, a degenerate
+    /// Errors, checked in this order and naming the boundary: absurd scales (coordinates beyond
+    /// [`super::error::MAX_COORDINATE`], a workspace size outside [`super::error::MIN_EXTENT`] …
+    /// [`super::error::MAX_EXTENT`] or too far from the origin), non-finite samples, a degenerate
     /// parametrisation (γ′ ≈ 0), a self-intersecting curve, an obstacle smaller than
     /// [`super::MIN_SIZE_RELATIVE`] × diameter, an obstacle crossing or outside the outer
     /// boundary, overlapping or nested obstacles, and boundaries closer than
@@ -59,6 +61,7 @@ impl Region {
             .map(|s| Samples::of_fn(s.sample_count(), |t| s.point_and_deriv(t)))
             .collect();
         for (name, samples) in names.iter().zip(&samples) {
+            validate::check_scale(*name, samples)?;
             validate::check_regular(*name, samples)?;
         }
         let diameter = BoundingBox::of_points(&samples[0].p).diagonal();

@@ -7,12 +7,66 @@
 //! by their bounding boxes and so only looks at places closer than the minimum gap.
 
 use super::error::{
-    BoundaryName, DEGENERATE_SPEED_RELATIVE, GeometryError, MIN_GAP_RELATIVE, MIN_SIZE_RELATIVE,
+    BoundaryName, DEGENERATE_SPEED_RELATIVE, GeometryError, MAX_COORDINATE, MAX_EXTENT,
+    MAX_OFFSET_RELATIVE, MIN_EXTENT, MIN_GAP_RELATIVE, MIN_SIZE_RELATIVE,
 };
 use super::nearest::closest_pair;
 use super::polyline::{Polyline, Samples, segments_intersection};
 use super::{Curve, Shape};
 use crate::C64;
+
+/// Checks that a boundary's finite sample points lie within [`MAX_COORDINATE`] of the origin
+/// and, for the outer boundary, that its size lies in [`MIN_EXTENT`, `MAX_EXTENT`] and that it is
+/// not so far from the origin that rounding swamps its size ([`MAX_OFFSET_RELATIVE`]).
+pub(crate) fn check_scale(name: BoundaryName, samples: &Samples) -> Result<(), GeometryError> {
+    let finite: Vec<C64> = samples
+        .p
+        .iter()
+        .copied()
+        .filter(|p| p.re.is_finite() && p.im.is_finite())
+        .collect();
+    let Some(&far) = finite.iter().max_by(|a, b| {
+        a.re.abs()
+            .max(a.im.abs())
+            .total_cmp(&b.re.abs().max(b.im.abs()))
+    }) else {
+        return Ok(());
+    };
+    let offset = far.re.abs().max(far.im.abs());
+    if offset > MAX_COORDINATE {
+        return Err(GeometryError::AbsurdScale {
+            boundary: name,
+            detail: format!(
+                "its point ({:.3e}, {:.3e}) is more than {MAX_COORDINATE:e} from the origin",
+                far.re, far.im
+            ),
+        });
+    }
+    if name.role != crate::transform::BoundaryRole::Outer {
+        return Ok(());
+    }
+    let extent = super::BoundingBox::of_points(&finite).diagonal();
+    if !(MIN_EXTENT..=MAX_EXTENT).contains(&extent) {
+        return Err(GeometryError::AbsurdScale {
+            boundary: name,
+            detail: format!(
+                "the workspace is {extent:.3e} across, outside the accepted {MIN_EXTENT:e} … \
+                 {MAX_EXTENT:e}"
+            ),
+        });
+    }
+    if offset > MAX_OFFSET_RELATIVE * extent {
+        return Err(GeometryError::AbsurdScale {
+            boundary: name,
+            detail: format!(
+                "the workspace is {extent:.3e} across but lies {offset:.3e} from the origin; \
+                 move it closer to the origin (coordinates this large lose the precision of its \
+                 size)"
+            ),
+        });
+    }
+    Ok(())
+}
 
 /// Checks that the samples are finite and the parametrisation regular (|γ′| not ≈ 0).
 pub(crate) fn check_regular(name: BoundaryName, samples: &Samples) -> Result<(), GeometryError> {
