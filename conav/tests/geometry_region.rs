@@ -400,9 +400,13 @@ fn degenerate_and_non_finite_curves_are_rejected() {
     let err = expect_error(
         circle(0.0, 0.0, 1.0),
         vec![huge],
-        &["obstacles[0] (fourier)", "not finite"],
+        &[
+            "obstacles[0] (fourier)",
+            "absurd scale",
+            "more than 1e12 from the origin",
+        ],
     );
-    assert!(matches!(err, GeometryError::NotFinite { .. }), "{err:?}");
+    assert!(matches!(err, GeometryError::AbsurdScale { .. }), "{err:?}");
     let tiny = circle(0.0, 0.0, 1e-9);
     expect_error(
         circle(0.0, 0.0, 1.0),
