@@ -5,6 +5,7 @@
 //! * `shapes` (private) — shape tables → [`crate::geometry::Shape`].
 //! * [`model`] — [`Scene`] and its parts, [`Scene::load`] and [`Scene::from_toml_str`].
 //! * [`error`] — [`SceneError`], naming the file, the field and the problem.
+//! * `svg` (private) — SVG path data or an SVG file's element flattened into a closed polyline.
 //!
 //! The format, with defaults (angles in radians, points as `[x, y]`):
 //!
@@ -51,6 +52,16 @@ pub mod error;
 pub mod model;
 mod shapes;
 mod spec;
+// The scene's `shape = "svg"` that reads outlines through it is wired in separately.
+#[cfg_attr(
+    not(test),
+    expect(
+        dead_code,
+        unused_imports,
+        reason = "used once the svg scene shape lands"
+    )
+)]
+mod svg;
 
 pub use error::{SceneError, SceneProblem};
 pub use model::{
