@@ -59,6 +59,8 @@ pub enum SceneProblem {
         #[source]
         error: ShapeError,
     },
+    #[error("{field}: {message}")]
+    Svg { field: String, message: String },
     #[error("{0}")]
     Geometry(#[source] GeometryError),
     /// The region is invalid only once grown by the robot radius.

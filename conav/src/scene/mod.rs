@@ -49,22 +49,17 @@
 //! `inverted_ellipse {center, semi_axes, angle?}`,
 //! `letter_c {center, radius, half_width, opening, angle?}`,
 //! `polygon {vertices = [[x, y], …], corner_radius}` (simple polygon, corners rounded to about
-//! `corner_radius`, at most half the shortest edge); see [`crate::geometry`] for what
+//! `corner_radius`, at most half the shortest edge),
+//! `svg {path = "M … Z"}` or `svg {file = "plan.svg", id = "wall"}` (one closed path: lines,
+//! arcs, Béziers, in SVG user units, no y flip; `file` relative to the scene file; optional
+//! `corner_radius`, default 1 % of the outline's size, and flattening `tolerance`, default
+//! 1e-4); see [`crate::geometry`] for what
 //! each parameter means.
 
 pub mod error;
 pub mod model;
 mod shapes;
 mod spec;
-// The scene's `shape = "svg"` that reads outlines through it is wired in separately.
-#[cfg_attr(
-    not(test),
-    expect(
-        dead_code,
-        unused_imports,
-        reason = "used once the svg scene shape lands"
-    )
-)]
 mod svg;
 
 pub use error::{SceneError, SceneProblem};

@@ -127,12 +127,24 @@ impl Scene {
             source_name: source_name.clone(),
             problem: Box::new(SceneProblem::Io(e)),
         })?;
-        Self::from_toml_str(&text, &source_name)
+        let base = path.parent().unwrap_or(Path::new("."));
+        Self::from_toml_str_in(&text, &source_name, base)
     }
 
     /// Parses and validates scene text; `source_name` names it in errors.
+    /// Files the scene names (SVG, occupancy maps) are read relative to the current directory.
     pub fn from_toml_str(text: &str, source_name: &str) -> Result<Self, SceneError> {
-        Self::parse(text).map_err(|problem| SceneError {
+        Self::from_toml_str_in(text, source_name, Path::new("."))
+    }
+
+    /// Parses and validates scene text; `source_name` names it in errors, and files it names
+    /// are read relative to `base`.
+    pub fn from_toml_str_in(
+        text: &str,
+        source_name: &str,
+        base: &Path,
+    ) -> Result<Self, SceneError> {
+        Self::parse(text, base).map_err(|problem| SceneError {
             source_name: source_name.to_string(),
             problem: Box::new(problem),
         })
@@ -143,12 +155,12 @@ impl Scene {
         name_in(&self.region, role)
     }
 
-    fn parse(text: &str) -> Result<Self, SceneProblem> {
+    fn parse(text: &str, base: &Path) -> Result<Self, SceneProblem> {
         let file: SceneFile =
             toml::from_str(text).map_err(|e| SceneProblem::Syntax(e.to_string()))?;
         let shape = |raw, field: &str| {
             let table: ShapeTable = parse_table(raw, field, text)?;
-            to_shape(&table, field)
+            to_shape(&table, field, base)
         };
         let outer = shape(&file.workspace.boundary, "workspace.boundary")?;
         let obstacles = file

@@ -69,6 +69,14 @@ pub(crate) enum ShapeTable {
         vertices: Vec<[f64; 2]>,
         corner_radius: f64,
     },
+    /// Either `path` (SVG path data) or `file` + `id`.
+    Svg {
+        path: Option<String>,
+        file: Option<String>,
+        id: Option<String>,
+        corner_radius: Option<f64>,
+        tolerance: Option<f64>,
+    },
     LetterC {
         center: [f64; 2],
         radius: f64,
