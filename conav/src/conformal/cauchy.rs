@@ -20,6 +20,7 @@
 //! max_j |w_j|/|η_j − z|, the inverse distance to the nearest node in units of its local
 //! spacing |w_j| = |η′_j|·h_b.
 
+use super::far_field::{FarField, Side};
 use crate::C64;
 
 /// Nodes per block: one AVX-512 register, two AVX2 registers, four SSE2 registers.
@@ -57,9 +58,28 @@ enum Kernel {
 /// F(η_j) and derivatives F′(η_j) (see the module documentation).
 #[derive(Clone, Debug)]
 pub struct CauchySum {
-    blocks: Vec<Block>,
+    groups: Vec<Group>,
     len: usize,
     kernel: Kernel,
+}
+
+/// The nodes of one boundary: blocks for the direct sum, and maybe a series for far points.
+#[derive(Clone, Debug)]
+struct Group {
+    blocks: Vec<Block>,
+    len: usize,
+    far: Option<FarField>,
+}
+
+/// One boundary's data for [`CauchySum::grouped`].
+#[derive(Clone, Copy, Debug)]
+pub struct Part<'a> {
+    pub nodes: &'a [C64],
+    pub weights: &'a [C64],
+    pub values: &'a [C64],
+    pub derivs: &'a [C64],
+    /// Where a far-field series of this boundary converges (`None`: always the direct sum).
+    pub side: Option<Side>,
 }
 
 /// The three sums at one point: Σ w c, Σ wF c, Σ wF′ c, and max_j |w_j|²|c_j|².
@@ -105,40 +125,24 @@ impl CauchyValue {
 
 impl CauchySum {
     /// From `nodes` η_j, `weights` (trapezoidal, η′(s_j)·2π/n_b), `values` F(η_j) and
-    /// `derivs` F′(η_j), all of one length.
+    /// `derivs` F′(η_j), all of one length; always summed directly.
     pub fn new(nodes: &[C64], weights: &[C64], values: &[C64], derivs: &[C64]) -> Self {
-        let n = nodes.len();
-        assert!(
-            weights.len() == n && values.len() == n && derivs.len() == n,
-            "lengths: nodes {n}, weights {}, values {}, derivs {}",
-            weights.len(),
-            values.len(),
-            derivs.len()
-        );
-        let mut blocks = vec![
-            Block {
-                x: [PAD; LANES],
-                y: [PAD; LANES],
-                ..Block::default()
-            };
-            n.div_ceil(LANES)
-        ];
-        for j in 0..n {
-            let (b, l) = (&mut blocks[j / LANES], j % LANES);
-            let (w, f, d) = (weights[j], weights[j] * values[j], weights[j] * derivs[j]);
-            b.x[l] = nodes[j].re;
-            b.y[l] = nodes[j].im;
-            b.wr[l] = w.re;
-            b.wi[l] = w.im;
-            b.fr[l] = f.re;
-            b.fi[l] = f.im;
-            b.dr[l] = d.re;
-            b.di[l] = d.im;
-            b.ww[l] = w.norm_sqr();
-        }
+        Self::grouped(&[Part {
+            nodes,
+            weights,
+            values,
+            derivs,
+            side: None,
+        }])
+    }
+
+    /// One group per boundary; boundaries with a [`Side`] use their far-field series at points
+    /// far enough from them ([`super::far_field`]), the direct sum elsewhere.
+    pub fn grouped(parts: &[Part<'_>]) -> Self {
+        let groups: Vec<Group> = parts.iter().map(Group::new).collect();
         CauchySum {
-            blocks,
-            len: n,
+            len: groups.iter().map(|g| g.len).sum(),
+            groups,
             kernel: detect(),
         }
     }
@@ -188,22 +192,24 @@ impl CauchySum {
 
     /// The nodes η_j, in order.
     pub fn nodes(&self) -> impl Iterator<Item = C64> + '_ {
-        self.blocks
-            .iter()
-            .flat_map(|b| (0..LANES).map(move |l| C64::new(b.x[l], b.y[l])))
-            .take(self.len)
+        self.groups.iter().flat_map(|g| {
+            g.blocks
+                .iter()
+                .flat_map(|b| (0..LANES).map(move |l| C64::new(b.x[l], b.y[l])))
+                .take(g.len)
+        })
     }
 
     #[inline]
     fn sums(&self, z: C64) -> Sums {
         match self.kernel {
-            Kernel::Portable => sums(&self.blocks, z),
+            Kernel::Portable => all_sums(&self.groups, z),
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `Kernel::Avx2` is only chosen after `is_x86_feature_detected!("avx2")`.
-            Kernel::Avx2 => unsafe { sums_avx2(&self.blocks, z) },
+            Kernel::Avx2 => unsafe { sums_avx2(&self.groups, z) },
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `Kernel::Avx512` is only chosen after `is_x86_feature_detected!("avx512f")`.
-            Kernel::Avx512 => unsafe { sums_avx512(&self.blocks, z) },
+            Kernel::Avx512 => unsafe { sums_avx512(&self.groups, z) },
         }
     }
 
@@ -213,16 +219,18 @@ impl CauchySum {
             let nan = C64::new(f64::NAN, f64::NAN);
             return (nan, nan);
         }
-        let mut best = (f64::INFINITY, 0, 0);
-        for (bi, b) in self.blocks.iter().enumerate() {
-            for l in 0..LANES {
-                let d = (b.x[l] - z.re).hypot(b.y[l] - z.im);
-                if d < best.0 && bi * LANES + l < self.len {
-                    best = (d, bi, l);
+        let mut best = (f64::INFINITY, 0, 0, 0);
+        for (gi, g) in self.groups.iter().enumerate() {
+            for (bi, b) in g.blocks.iter().enumerate() {
+                for l in 0..LANES {
+                    let d = (b.x[l] - z.re).hypot(b.y[l] - z.im);
+                    if d < best.0 && bi * LANES + l < g.len {
+                        best = (d, gi, bi, l);
+                    }
                 }
             }
         }
-        let (b, l) = (&self.blocks[best.1], best.2);
+        let (b, l) = (&self.groups[best.1].blocks[best.2], best.3);
         let w = C64::new(b.wr[l], b.wi[l]);
         (
             C64::new(b.fr[l], b.fi[l]) / w,
@@ -246,14 +254,86 @@ fn detect() -> Kernel {
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-unsafe fn sums_avx2(blocks: &[Block], z: C64) -> Sums {
-    sums(blocks, z)
+unsafe fn sums_avx2(groups: &[Group], z: C64) -> Sums {
+    all_sums(groups, z)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-unsafe fn sums_avx512(blocks: &[Block], z: C64) -> Sums {
-    sums(blocks, z)
+unsafe fn sums_avx512(groups: &[Group], z: C64) -> Sums {
+    all_sums(groups, z)
+}
+
+impl Group {
+    fn new(part: &Part<'_>) -> Self {
+        let n = part.nodes.len();
+        assert!(
+            part.weights.len() == n && part.values.len() == n && part.derivs.len() == n,
+            "lengths: nodes {n}, weights {}, values {}, derivs {}",
+            part.weights.len(),
+            part.values.len(),
+            part.derivs.len()
+        );
+        let mut blocks = vec![
+            Block {
+                x: [PAD; LANES],
+                y: [PAD; LANES],
+                ..Block::default()
+            };
+            n.div_ceil(LANES)
+        ];
+        let f: Vec<C64> = (0..n).map(|j| part.weights[j] * part.values[j]).collect();
+        let d: Vec<C64> = (0..n).map(|j| part.weights[j] * part.derivs[j]).collect();
+        for j in 0..n {
+            let (b, l) = (&mut blocks[j / LANES], j % LANES);
+            let w = part.weights[j];
+            b.x[l] = part.nodes[j].re;
+            b.y[l] = part.nodes[j].im;
+            b.wr[l] = w.re;
+            b.wi[l] = w.im;
+            b.fr[l] = f[j].re;
+            b.fi[l] = f[j].im;
+            b.dr[l] = d[j].re;
+            b.di[l] = d[j].im;
+            b.ww[l] = w.norm_sqr();
+        }
+        let far = part
+            .side
+            .and_then(|side| FarField::new(side, part.nodes, [part.weights, &f, &d]));
+        Group {
+            blocks,
+            len: n,
+            far,
+        }
+    }
+}
+
+/// The sums over every group, each by its series where that converges, else directly, added
+/// in group order.
+#[inline(always)]
+fn all_sums(groups: &[Group], z: C64) -> Sums {
+    let mut total = Sums {
+        den: C64::new(0.0, 0.0),
+        f: C64::new(0.0, 0.0),
+        d: C64::new(0.0, 0.0),
+        close2: 0.0,
+    };
+    for g in groups {
+        let part = match g.far.as_ref().and_then(|far| far.sums(z)) {
+            Some(s) => Sums {
+                den: s.den,
+                f: s.f,
+                d: s.d,
+                close2: s.close2,
+            },
+            None => sums(&g.blocks, z),
+        };
+        total.den += part.den;
+        total.f += part.f;
+        total.d += part.d;
+        total.close2 = total.close2.max(part.close2);
+    }
+    total
 }
 
 /// The loop; `inline(always)` so that each caller compiles it for its own instruction set.

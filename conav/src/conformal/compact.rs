@@ -22,7 +22,8 @@
 //! floor). [`super::ConformalMap`] checks the result against the composition and falls back to
 //! every node if it disagrees.
 
-use super::cauchy::{CauchySum, CauchyValue};
+use super::cauchy::{CauchySum, CauchyValue, Part};
+use super::far_field::Side;
 use super::spectral::Spectral;
 use crate::C64;
 use crate::transform::BoundaryRole;
@@ -124,7 +125,9 @@ impl CompactMap {
             data.nodes.len(),
             "one stride per boundary, outer first"
         );
-        let (mut z, mut wz, mut t, mut dt) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        // Per boundary: nodes z, weights wz, images t, derivatives dt; and for the inverse
+        // sum the weights wt = T′·wz and values 1/T′.
+        let mut columns: Vec<[Vec<C64>; 6]> = Vec::with_capacity(strides.len());
         for (b, &s) in strides.iter().enumerate() {
             let n = data.nodes[b].len();
             assert!(
@@ -132,19 +135,53 @@ impl CompactMap {
                 "stride {s} does not divide the {n} nodes of boundary {b}"
             );
             let h = std::f64::consts::TAU * s as f64 / n as f64;
+            let mut c: [Vec<C64>; 6] = Default::default();
             for j in (0..n).step_by(s) {
-                z.push(data.nodes[b][j]);
-                wz.push(data.tangents[b][j] * h);
-                t.push(data.images[b][j]);
-                dt.push(data.derivs[b][j]);
+                let wz = data.tangents[b][j] * h;
+                let dt = data.derivs[b][j];
+                c[0].push(data.nodes[b][j]);
+                c[1].push(wz);
+                c[2].push(data.images[b][j]);
+                c[3].push(dt);
+                c[4].push(dt * wz);
+                c[5].push(dt.inv());
             }
+            columns.push(c);
         }
-        let wt: Vec<C64> = dt.iter().zip(&wz).map(|(d, w)| d * w).collect();
-        let inv_dt: Vec<C64> = dt.iter().map(|d| d.inv()).collect();
+        // The outer boundary (first) surrounds the points, obstacles do not.
+        let side = |b: usize| {
+            Some(if b == 0 {
+                Side::Interior
+            } else {
+                Side::Exterior
+            })
+        };
+        let forward: Vec<Part<'_>> = columns
+            .iter()
+            .enumerate()
+            .map(|(b, c)| Part {
+                nodes: &c[0],
+                weights: &c[1],
+                values: &c[2],
+                derivs: &c[3],
+                side: side(b),
+            })
+            .collect();
+        let inverse: Vec<Part<'_>> = columns
+            .iter()
+            .enumerate()
+            .map(|(b, c)| Part {
+                nodes: &c[2],
+                weights: &c[4],
+                values: &c[0],
+                derivs: &c[5],
+                side: side(b),
+            })
+            .collect();
         CompactMap {
             strides: strides.to_vec(),
-            forward: CauchySum::new(&z, &wz, &t, &dt),
-            inverse: CauchySum::new(&t, &wt, &z, &inv_dt),
+            forward: CauchySum::grouped(&forward),
+            inverse: CauchySum::grouped(&inverse),
         }
     }
 

@@ -5,6 +5,7 @@
 //! * [`simply`] — interior and exterior maps of one Jordan curve.
 //! * [`nodes`] — how many nodes each boundary gets.
 //! * [`cauchy`] — the barycentric formula laid out for SIMD (the hot loop of every evaluation).
+//! * [`far_field`] — one boundary's part of a Cauchy sum as a series, for points far from it.
 //! * [`compact`] — T, T′ and a guess of T⁻¹ from the final boundary data (resampled).
 //! * [`koebe`] — the Koebe-type iteration: parameters, report, errors, the driver and `ComposedMap`.
 //! * `sweep` (private) — one build at fixed node counts: carried state, sweeps, probe, circle fits.
@@ -17,6 +18,7 @@
 pub mod agreement;
 pub mod cauchy;
 pub mod compact;
+pub mod far_field;
 pub mod fingerprint;
 pub mod inverse;
 pub mod koebe;

@@ -1,0 +1,208 @@
+//! [`FarField`]: one boundary's part of a Cauchy sum, S(z) = Σ_j a_j/(η_j − z), as a power
+//! series valid away from that boundary — so a point far from most boundaries pays a few dozen
+//! terms for each instead of all its nodes.
+//!
+//! ```text
+//! obstacle (z outside the disk |ζ − c| ≤ R holding the nodes), v = R/(z − c):
+//!     S(z) = −(1/R) Σ_p Â_p v^{p+1},   Â_p = Σ_j a_j ((η_j − c)/R)^p
+//! outer boundary (z inside the disk |ζ − c| < r free of nodes), u = (z − c)/r:
+//!     S(z) = (1/r) Σ_p B̂_p u^p,        B̂_p = Σ_j a_j (r/(η_j − c))^{p+1}
+//! ```
+//!
+//! The scaled coefficients are bounded by Σ_j |a_j|, so after p terms with ratio q = |v| (or
+//! |u|) the tail is at most Σ|a_j|/dist · q^p/(1 − q): the series is used with the fewest p for
+//! which q^p/(1 − q) ≤ [`SERIES_TOLERANCE`], when that p is at most [`MAX_TERMS`] (q ≲ 0.45,
+//! points ≥ 2.2 R from an obstacle's centre), and the direct sum is used otherwise. The
+//! truncation error is then below the rounding of the direct sum itself.
+
+use crate::C64;
+
+/// Relative truncation error of the series (against the size of the boundary's contribution).
+pub const SERIES_TOLERANCE: f64 = 1e-17;
+
+/// Most terms stored per series.
+pub const MAX_TERMS: usize = 48;
+
+/// Which side of its nodes a series converges on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    /// Outside the disk that holds the nodes (an obstacle).
+    Exterior,
+    /// Inside the disk that no node enters (the outer boundary).
+    Interior,
+}
+
+/// The series of three Cauchy sums over one boundary (denominator, F and F′ weights).
+#[derive(Clone, Debug)]
+pub struct FarField {
+    side: Side,
+    center: C64,
+    /// R (exterior) or r (interior).
+    radius: f64,
+    /// Coefficients of the three sums, interleaved per power: [den, f, d] for p = 0, 1, ….
+    coefficients: Vec<[C64; 3]>,
+    /// max_j |w_j|, for the closeness bound.
+    max_weight: f64,
+    /// ln q at which [`MAX_TERMS`] terms just suffice; precomputed threshold on q.
+    max_ratio: f64,
+}
+
+/// The three sums and the closeness bound at a point.
+pub struct FarSums {
+    pub den: C64,
+    pub f: C64,
+    pub d: C64,
+    /// An upper bound for max_j |w_j|²/|η_j − z|².
+    pub close2: f64,
+}
+
+impl FarField {
+    /// The series for nodes `eta` with the weights of the three sums `a = [w, wF, wF′]`.
+    /// `None` when the nodes leave no disk to expand in (an interior side whose nodes surround
+    /// no point with room to spare).
+    pub fn new(side: Side, eta: &[C64], a: [&[C64]; 3]) -> Option<Self> {
+        let n = eta.len();
+        if n == 0 {
+            return None;
+        }
+        let center = eta.iter().sum::<C64>() / n as f64;
+        let distances = eta.iter().map(|e| (e - center).norm());
+        let radius = match side {
+            Side::Exterior => distances.fold(0.0, f64::max),
+            Side::Interior => distances.fold(f64::INFINITY, f64::min),
+        };
+        if !(radius > 0.0 && radius.is_finite()) {
+            return None;
+        }
+        let mut coefficients = vec![[C64::new(0.0, 0.0); 3]; MAX_TERMS];
+        for (j, &e) in eta.iter().enumerate() {
+            // Exterior: ((η − c)/R)^p; interior: (r/(η − c))^{p+1}.
+            let ratio = match side {
+                Side::Exterior => (e - center) / radius,
+                Side::Interior => radius / (e - center),
+            };
+            let mut power = match side {
+                Side::Exterior => C64::new(1.0, 0.0),
+                Side::Interior => ratio,
+            };
+            for c in coefficients.iter_mut() {
+                for s in 0..3 {
+                    c[s] += a[s][j] * power;
+                }
+                power *= ratio;
+            }
+        }
+        let max_weight = a[0].iter().map(|w| w.norm()).fold(0.0, f64::max);
+        // Largest q with q^MAX_TERMS/(1 − q) ≤ tolerance, by bisection (done once).
+        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        for _ in 0..60 {
+            let q = 0.5 * (lo + hi);
+            if q.powi(MAX_TERMS as i32) / (1.0 - q) <= SERIES_TOLERANCE {
+                lo = q;
+            } else {
+                hi = q;
+            }
+        }
+        Some(Self {
+            side,
+            center,
+            radius,
+            coefficients,
+            max_weight,
+            max_ratio: lo,
+        })
+    }
+
+    /// The three sums at z, or `None` when z is too near the nodes for the series.
+    #[inline(always)]
+    pub fn sums(&self, z: C64) -> Option<FarSums> {
+        let offset = z - self.center;
+        let distance = offset.norm();
+        let (x, q) = match self.side {
+            Side::Exterior => {
+                let x = self.radius / offset;
+                (x, self.radius / distance)
+            }
+            Side::Interior => (offset / self.radius, distance / self.radius),
+        };
+        // NaN (z not finite) fails the comparison too.
+        if q.is_nan() || q > self.max_ratio {
+            return None;
+        }
+        // Fewest terms with q^p/(1 − q) ≤ tolerance.
+        let terms = if q == 0.0 {
+            1
+        } else {
+            (((SERIES_TOLERANCE * (1.0 - q)).ln() / q.ln()).ceil() as usize).clamp(1, MAX_TERMS)
+        };
+        // Horner: Σ_{p<terms} c_p x^p.
+        let mut acc = [C64::new(0.0, 0.0); 3];
+        for c in self.coefficients[..terms].iter().rev() {
+            for s in 0..3 {
+                acc[s] = acc[s] * x + c[s];
+            }
+        }
+        let (scale, gap) = match self.side {
+            // −(1/R) v Σ Â_p v^p.
+            Side::Exterior => (-x / self.radius, distance - self.radius),
+            Side::Interior => (C64::new(1.0 / self.radius, 0.0), self.radius - distance),
+        };
+        let close = self.max_weight / gap;
+        Some(FarSums {
+            den: acc[0] * scale,
+            f: acc[1] * scale,
+            d: acc[2] * scale,
+            close2: close * close,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn direct(eta: &[C64], a: &[C64], z: C64) -> C64 {
+        eta.iter().zip(a).map(|(e, a)| a / (e - z)).sum()
+    }
+
+    #[test]
+    fn series_match_the_direct_sums_where_they_are_used() {
+        let n = 200;
+        let eta_out: Vec<C64> = (0..n)
+            .map(|j| {
+                let t = std::f64::consts::TAU * j as f64 / n as f64;
+                C64::new(1.6 * t.cos(), 1.3 * t.sin())
+            })
+            .collect();
+        let eta_in: Vec<C64> = eta_out
+            .iter()
+            .map(|e| e * 0.1 + C64::new(0.4, 0.2))
+            .collect();
+        let a: Vec<C64> = (0..n)
+            .map(|j| C64::from_polar(0.05, 0.3 * j as f64))
+            .collect();
+        let b: Vec<C64> = a.iter().map(|x| x * C64::new(0.3, 2.0)).collect();
+        let c: Vec<C64> = a.iter().map(|x| x.conj()).collect();
+        for (side, eta) in [(Side::Exterior, &eta_in), (Side::Interior, &eta_out)] {
+            let far = FarField::new(side, eta, [&a, &b, &c]).unwrap();
+            let mut used = 0;
+            for k in 0..400 {
+                let z = C64::from_polar(0.02 + 0.004 * k as f64, 2.4 * k as f64);
+                let Some(s) = far.sums(z) else { continue };
+                used += 1;
+                for (got, weights) in [(s.den, &a), (s.f, &b), (s.d, &c)] {
+                    let exact = direct(eta, weights, z);
+                    let scale: f64 = eta
+                        .iter()
+                        .zip(weights.iter())
+                        .map(|(e, w)| w.norm() / (e - z).norm())
+                        .sum();
+                    assert!((got - exact).norm() <= 1e-15 * scale, "{side:?} at {z}");
+                }
+                let nearest = eta.iter().map(|e| (e - z).norm()).fold(f64::MAX, f64::min);
+                assert!(s.close2.sqrt() >= 0.05 / nearest * (1.0 - 1e-12));
+            }
+            assert!(used > 50, "{side:?}: series used at {used} points only");
+        }
+    }
+}
