@@ -20,7 +20,7 @@ use crate::C64;
 /// Relative truncation error of the series (against the size of the boundary's contribution).
 pub const SERIES_TOLERANCE: f64 = 1e-17;
 
-/// Most terms stored per series.
+/// Most terms stored per series (a multiple of 8: terms are summed in blocks of eight).
 pub const MAX_TERMS: usize = 48;
 
 /// Which side of its nodes a series converges on.
@@ -39,12 +39,23 @@ pub struct FarField {
     center: C64,
     /// R (exterior) or r (interior).
     radius: f64,
-    /// Coefficients of the three sums, interleaved per power: [den, f, d] for p = 0, 1, ….
-    coefficients: Vec<[C64; 3]>,
+    /// Coefficients of the three sums (den, f, d), eight powers per block.
+    blocks: Vec<CoefficientBlock>,
     /// max_j |w_j|, for the closeness bound.
     max_weight: f64,
     /// ln q at which [`MAX_TERMS`] terms just suffice; precomputed threshold on q.
     max_ratio: f64,
+}
+
+/// Powers per block of coefficients.
+const LANES: usize = 8;
+
+/// c_p for p = 8b..8b+8 of the three sums, split into real and imaginary parts.
+#[derive(Clone, Copy, Debug, Default)]
+#[repr(C, align(64))]
+struct CoefficientBlock {
+    re: [[f64; LANES]; 3],
+    im: [[f64; LANES]; 3],
 }
 
 /// The three sums and the closeness bound at a point.
@@ -103,14 +114,64 @@ impl FarField {
                 hi = q;
             }
         }
+        let mut blocks = vec![CoefficientBlock::default(); MAX_TERMS / LANES];
+        for (p, c) in coefficients.iter().enumerate() {
+            for s in 0..3 {
+                blocks[p / LANES].re[s][p % LANES] = c[s].re;
+                blocks[p / LANES].im[s][p % LANES] = c[s].im;
+            }
+        }
         Some(Self {
             side,
             center,
             radius,
-            coefficients,
+            blocks,
             max_weight,
             max_ratio: lo,
         })
+    }
+
+    /// Σ_{p < 8·blocks} c_p x^p for the three sums. Not Horner's rule, whose chain of dependent
+    /// multiplications is the bottleneck: the powers x^0..x^7 by a depth-3 tree, later blocks of
+    /// eight by one multiplication with x^8 each, and dot products with a fixed lane order (so
+    /// every instruction set gives the same bits).
+    #[inline(always)]
+    fn series(&self, x: C64, blocks: usize) -> [C64; 3] {
+        let x2 = x * x;
+        let x4 = x2 * x2;
+        let first = [
+            C64::new(1.0, 0.0),
+            x,
+            x2,
+            x2 * x,
+            x4,
+            x4 * x,
+            x4 * x2,
+            x4 * (x2 * x),
+        ];
+        let x8 = x4 * x4;
+        let mut pr: [f64; LANES] = first.map(|p| p.re);
+        let mut pi: [f64; LANES] = first.map(|p| p.im);
+        let mut acc = [[[0.0f64; LANES]; 2]; 3];
+        for b in 0..blocks {
+            if b > 0 {
+                for l in 0..LANES {
+                    let (r, i) = (pr[l], pi[l]);
+                    pr[l] = r * x8.re - i * x8.im;
+                    pi[l] = r * x8.im + i * x8.re;
+                }
+            }
+            let block = &self.blocks[b];
+            for s in 0..3 {
+                for l in 0..LANES {
+                    let (cr, ci) = (block.re[s][l], block.im[s][l]);
+                    acc[s][0][l] += cr * pr[l] - ci * pi[l];
+                    acc[s][1][l] += cr * pi[l] + ci * pr[l];
+                }
+            }
+        }
+        let total = |a: &[f64; LANES]| a.iter().fold(0.0, |s, v| s + v);
+        [0, 1, 2].map(|s| C64::new(total(&acc[s][0]), total(&acc[s][1])))
     }
 
     /// The three sums at z, or `None` when z is too near the nodes for the series.
@@ -135,13 +196,7 @@ impl FarField {
         } else {
             (((SERIES_TOLERANCE * (1.0 - q)).ln() / q.ln()).ceil() as usize).clamp(1, MAX_TERMS)
         };
-        // Horner: Σ_{p<terms} c_p x^p.
-        let mut acc = [C64::new(0.0, 0.0); 3];
-        for c in self.coefficients[..terms].iter().rev() {
-            for s in 0..3 {
-                acc[s] = acc[s] * x + c[s];
-            }
-        }
+        let acc = self.series(x, terms.div_ceil(LANES));
         let (scale, gap) = match self.side {
             // −(1/R) v Σ Â_p v^p.
             Side::Exterior => (-x / self.radius, distance - self.radius),
