@@ -116,9 +116,9 @@ impl FarField {
         }
         let mut blocks = vec![CoefficientBlock::default(); MAX_TERMS / LANES];
         for (p, c) in coefficients.iter().enumerate() {
-            for s in 0..3 {
-                blocks[p / LANES].re[s][p % LANES] = c[s].re;
-                blocks[p / LANES].im[s][p % LANES] = c[s].im;
+            for (s, c) in c.iter().enumerate() {
+                blocks[p / LANES].re[s][p % LANES] = c.re;
+                blocks[p / LANES].im[s][p % LANES] = c.im;
             }
         }
         Some(Self {
@@ -162,11 +162,11 @@ impl FarField {
                 }
             }
             let block = &self.blocks[b];
-            for s in 0..3 {
+            for (s, acc) in acc.iter_mut().enumerate() {
                 for l in 0..LANES {
                     let (cr, ci) = (block.re[s][l], block.im[s][l]);
-                    acc[s][0][l] += cr * pr[l] - ci * pi[l];
-                    acc[s][1][l] += cr * pi[l] + ci * pr[l];
+                    acc[0][l] += cr * pr[l] - ci * pi[l];
+                    acc[1][l] += cr * pi[l] + ci * pr[l];
                 }
             }
         }
