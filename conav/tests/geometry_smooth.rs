@@ -128,21 +128,76 @@ radius = 0.3
         "{message}"
     );
 
-    let cusp = r#"
-[workspace]
-robot_radius = 0.3
-boundary = { shape = "ellipse", center = [0, 0], semi_axes = [2, 0.7] }
-"#;
-    let (message, problem) = error_of(cusp);
-    assert!(matches!(problem, SceneProblem::Shape { .. }), "{message}");
-    assert!(
-        message.contains("workspace.boundary") && message.contains("cusp"),
-        "{message}"
-    );
     let negative = base.replace("robot_radius = 0.2", "robot_radius = -1");
     assert!(
         error_of(&negative)
             .0
             .contains("workspace.robot_radius = -1 must be positive")
     );
+}
+
+/// The distance from `z` to the closed polyline through `vertices`.
+fn polygon_distance(vertices: &[C64], z: C64) -> f64 {
+    (0..vertices.len())
+        .map(|i| {
+            let (a, b) = (vertices[i], vertices[(i + 1) % vertices.len()]);
+            let t = (((z - a).conj() * (b - a)).re / (b - a).norm_sqr()).clamp(0.0, 1.0);
+            (z - (a + (b - a) * t)).norm()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn tight_bends_are_trimmed_and_rounded_on_the_safe_side() {
+    // Room corners of radius 0.1 shrunk by 0.3, and an L-shaped partition (a reflex corner)
+    // grown by 0.3: both exact offsets would have cusps.
+    let text = r#"
+[workspace]
+robot_radius = 0.3
+boundary = { shape = "polygon", vertices = [[0, 0], [10, 0], [10, 7], [0, 7]], corner_radius = 0.1 }
+[[obstacles]]
+shape = "polygon"
+vertices = [[6, 1], [8, 1], [8, 4], [7.5, 4], [7.5, 1.5], [6, 1.5]]
+corner_radius = 0.1
+[navigation]
+goal = [1, 1]
+"#;
+    let scene = Scene::from_toml_str(text, "room.toml").unwrap_or_else(|e| panic!("{e}"));
+    let room = [[0., 0.], [10., 0.], [10., 7.], [0., 7.]].map(|[x, y]| C64::new(x, y));
+    let partition = [
+        [6., 1.],
+        [8., 1.],
+        [8., 4.],
+        [7.5, 4.],
+        [7.5, 1.5],
+        [6., 1.5],
+    ]
+    .map(|[x, y]| C64::new(x, y));
+    let mut worst = [f64::INFINITY; 2];
+    for (k, polygon) in [&room[..], &partition[..]].into_iter().enumerate() {
+        let role = if k == 0 {
+            BoundaryRole::Outer
+        } else {
+            BoundaryRole::Obstacle(0)
+        };
+        let curve = scene.region.boundary(role);
+        for j in 0..20000 {
+            let p = curve.point(std::f64::consts::TAU * j as f64 / 20000.0);
+            worst[k] = worst[k].min(polygon_distance(polygon, p));
+        }
+    }
+    // The rounding of the polygons themselves moves them by up to 0.9 × corner radius, and the
+    // offset is measured from the rounded curve: allow that, no more.
+    eprintln!(
+        "clearance of the grown boundaries: room {:.4}, partition {:.4}",
+        worst[0], worst[1]
+    );
+    assert!(worst[0] >= 0.3 && worst[0] < 0.45, "room {}", worst[0]);
+    assert!(
+        worst[1] >= 0.3 - 0.1 && worst[1] < 0.45,
+        "partition {}",
+        worst[1]
+    );
+    let map = default_map(&scene);
+    assert!(boundary_residual(&map, 4000) < 1e-10);
 }

@@ -9,7 +9,9 @@
 //! * [`smooth`] — [`SmoothCurve`], a dense trigonometric polynomial: Gaussian-smoothed
 //!   polylines and interpolated samples, the form of every boundary not given by a formula.
 //! * [`polygon`] — rounded polygons (corner radius → smoothing width).
-//! * [`offset`] — curves moved along their normal (robot radius), refusing cusps.
+//! * [`offset`] — curves moved along their normal (robot radius); too-tight bends trimmed
+//!   (`loops`, private: loop removal from closed polylines) and rounded on the safe side.
+//!   (`loops`, private: loop removal from closed polylines) and rounded on the safe side.
 //! * [`shape`] — [`Shape`], the enum over all shapes.
 //! * [`mod@orientation`] — signed area, [`Orientation`], and [`Oriented`] (a curve, maybe reversed).
 //! * [`bounding_box`] — axis-aligned boxes.
@@ -31,6 +33,7 @@ pub mod interior;
 pub mod inverted_ellipse;
 pub mod letter_c;
 pub mod locate;
+mod loops;
 mod nearest;
 pub mod offset;
 pub mod orientation;

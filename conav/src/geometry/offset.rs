@@ -7,16 +7,23 @@
 //! o′(t) = γ′(t)·(1 + d κ(t))   (κ > 0 where the curve is convex)
 //! ```
 //!
-//! The offset is as smooth as γ where 1 + dκ > 0 and has a cusp where 1 + dκ reaches 0 (a
-//! concave bend tighter than d for growing, a convex one for shrinking); such offsets are
-//! refused with the radius of curvature that is too small. o is sampled and turned into a
-//! [`SmoothCurve`] by FFT, doubling the samples until the spectrum has decayed. Global
-//! self-intersections (two parts of the curve closer than 2|d|) are left to region
-//! validation, which reports them.
+//! The offset is as smooth as γ where 1 + dκ > 0; it is then sampled and turned into a
+//! [`SmoothCurve`] by FFT, doubling the samples until the spectrum has decayed.
+//!
+//! Where 1 + dκ reaches 0 (a concave bend of an obstacle tighter than d, a convex bend of the
+//! outer boundary tighter than |d|), the raw offset forms swallowtails, and the true offset
+//! has a corner there. Then the raw offset polyline is trimmed ([`super::loops`]) and rounded by
+//! Gaussian smoothing of width |d|/3. Such corners are convex corners of the free space, so the
+//! rounding moves them into the free space — the safe side; elsewhere it may cut arcs by
+//! ~σ²/2ρ, so the result is checked against the original curve (every point at least |d| from
+//! it) and the offset enlarged by the shortfall until it holds. Global self-intersections of
+//! the exact offset (two parts of the curve closer than 2|d|) are pinches and are trimmed the
+//! same way, keeping the larger part.
 
 use super::Curve;
 use super::error::ShapeError;
 use super::orientation::{Orientation, orientation};
+use super::polyline::{Polyline, Samples};
 use super::smooth::SmoothCurve;
 use crate::C64;
 use std::f64::consts::TAU;
@@ -32,19 +39,87 @@ const TAIL: f64 = 1e-15;
 const MIN_SAMPLES: usize = 1024;
 const MAX_SAMPLES: usize = 1 << 16;
 
+/// Samples of the raw offset polyline, and of the original curve for the clearance check.
+const TRIM_SAMPLES: usize = 8192;
+
+/// Smoothing width of a trimmed offset, as a fraction of |d|.
+const TRIM_SMOOTHING: f64 = 1.0 / 3.0;
+
+/// Enlargements of a trimmed offset before giving up.
+const TRIM_ATTEMPTS: usize = 5;
+
 /// The curve `curve` (of scene kind `kind`) moved by `distance` along the normal out of the
-/// region it encloses.
+/// region it encloses; bends too tight for the distance are trimmed and rounded on the safe
+/// side (see the module documentation).
 pub fn offset(
+    curve: &dyn Curve,
+    kind: &'static str,
+    distance: f64,
+) -> Result<SmoothCurve, ShapeError> {
+    match exact_offset(curve, kind, distance) {
+        Err(cusp @ ShapeError::OffsetCusp { .. }) => {
+            trimmed_offset(curve, kind, distance).ok_or(cusp)
+        }
+        result => result,
+    }
+}
+
+/// The outward unit normal factor ν/T (∓i) of a curve.
+fn outward_factor(curve: &dyn Curve) -> C64 {
+    match orientation(curve) {
+        Orientation::CounterClockwise => C64::new(0.0, -1.0),
+        Orientation::Clockwise => C64::new(0.0, 1.0),
+    }
+}
+
+/// The raw offset trimmed of its loops and rounded, enlarged until every point clears the
+/// original curve by |distance|; `None` if that does not happen.
+fn trimmed_offset(curve: &dyn Curve, kind: &'static str, distance: f64) -> Option<SmoothCurve> {
+    let outward = outward_factor(curve);
+    let counter_clockwise = outward.im < 0.0;
+    let original = Polyline::new(&Samples::of_fn(TRIM_SAMPLES, |t| {
+        (curve.point(t), curve.deriv(t))
+    }));
+    let required = distance.abs();
+    let mut moved = distance;
+    for _ in 0..TRIM_ATTEMPTS {
+        let raw: Vec<C64> = (0..TRIM_SAMPLES)
+            .map(|j| {
+                let t = TAU * j as f64 / TRIM_SAMPLES as f64;
+                let d = curve.deriv(t);
+                curve.point(t) + outward * d / d.norm() * moved
+            })
+            .collect();
+        let trimmed = super::loops::remove_loops(&raw, counter_clockwise)?;
+        let smooth =
+            SmoothCurve::smoothed_polyline(kind, &trimmed, TRIM_SMOOTHING * required).ok()?;
+        // The clearance at dense samples, less half a step (between samples) and the original
+        // polyline's own sag.
+        let m = (8 * smooth.max_frequency()).max(TRIM_SAMPLES);
+        let (mut clearance, mut step) = (f64::INFINITY, 0.0f64);
+        for j in 0..m {
+            let (p, d) = smooth.point_and_deriv(TAU * j as f64 / m as f64);
+            clearance = clearance.min(original.distance(p));
+            step = step.max(d.norm() * TAU / m as f64);
+        }
+        let clearance = clearance - 0.5 * step - original.max_sag();
+        if clearance >= required {
+            return Some(smooth);
+        }
+        moved += (required - clearance + 0.01 * required).copysign(distance);
+    }
+    None
+}
+
+/// γ + dν sampled and interpolated, or [`ShapeError::OffsetCusp`] where 1 + dκ is too small.
+fn exact_offset(
     curve: &dyn Curve,
     kind: &'static str,
     distance: f64,
 ) -> Result<SmoothCurve, ShapeError> {
     super::error::check_finite(kind, "offset distance", distance)?;
     // ν = −iγ′/|γ′| for a counter-clockwise curve (the right of the direction of travel).
-    let outward = match orientation(curve) {
-        Orientation::CounterClockwise => C64::new(0.0, -1.0),
-        Orientation::Clockwise => C64::new(0.0, 1.0),
-    };
+    let outward = outward_factor(curve);
     let mut n = MIN_SAMPLES;
     loop {
         let mut samples = Vec::with_capacity(n);
@@ -103,13 +178,25 @@ mod tests {
             // The offset is parametrised like γ, so o(t) is the moved γ(t).
             assert!((grown.point(t) - (p + normal * 0.25)).norm() < 1e-13);
         }
-        // Radius of curvature at the tips is b²/a = 0.5.
-        match offset(&ellipse, "ellipse", -0.6) {
+        // Radius of curvature at the tips is b²/a = 0.5: the exact offset has cusps there.
+        match exact_offset(&ellipse, "ellipse", -0.6) {
             Err(ShapeError::OffsetCusp {
                 radius_of_curvature,
                 ..
             }) => assert!((0.5 - 1e-9..0.6).contains(&radius_of_curvature)),
             other => panic!("{other:?}"),
         }
+        // The trimmed offset clears the ellipse by 0.6 everywhere and stays inside it.
+        let shrunk = offset(&ellipse, "ellipse", -0.6).unwrap();
+        let original = Polyline::new(&Samples::of_fn(8192, |t| {
+            (ellipse.point(t), ellipse.deriv(t))
+        }));
+        let mut nearest = f64::INFINITY;
+        for j in 0..4000 {
+            let p = shrunk.point(TAU * j as f64 / 4000.0);
+            nearest = nearest.min(original.distance(p));
+            assert!(original.winding(p) != 0, "{p} left the ellipse");
+        }
+        assert!((0.6..0.7).contains(&nearest), "nearest {nearest}");
     }
 }
