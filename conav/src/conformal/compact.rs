@@ -128,7 +128,7 @@ impl CompactMap {
         for (b, &s) in strides.iter().enumerate() {
             let n = data.nodes[b].len();
             assert!(
-                s >= 1 && n % s == 0,
+                s >= 1 && n.is_multiple_of(s),
                 "stride {s} does not divide the {n} nodes of boundary {b}"
             );
             let h = std::f64::consts::TAU * s as f64 / n as f64;
@@ -235,7 +235,7 @@ pub fn compaction(data: BoundaryData<'_>, resampling: Resampling) -> Vec<Boundar
                 }
             };
             let mut m = n;
-            while m % 2 == 0 && m / 2 >= MIN_COMPACT_NODES {
+            while m.is_multiple_of(2) && m / 2 >= MIN_COMPACT_NODES {
                 let half = m / 2;
                 let worst = spectra.iter().fold(0.0f64, |acc, (decay, peak)| {
                     let floor = band(decay, *peak, 3 * decay.len() / 4);

@@ -175,14 +175,14 @@ pub fn invert(
             return Err(no_convergence(iterations, residual));
         }
     }
-    if !at.certainly_inside() {
-        if let Location::Outside(boundary) = region.locate(z) {
-            return Err(InverseError::LeftWorkspace {
-                point: w,
-                z,
-                boundary,
-            });
-        }
+    if !at.certainly_inside()
+        && let Location::Outside(boundary) = region.locate(z)
+    {
+        return Err(InverseError::LeftWorkspace {
+            point: w,
+            z,
+            boundary,
+        });
     }
     Ok(InverseValue {
         z,

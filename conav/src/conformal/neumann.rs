@@ -156,11 +156,11 @@ impl LuCache {
     /// Solves A x = b where `at` holds Aᵀ (column-major).
     fn solve(&mut self, at: MatRef<'_, f64>, b: &[f64]) -> Vec<f64> {
         let n = b.len();
-        if let Some(lu) = &self.lu {
-            if let Some(x) = refine(lu, at, b) {
-                self.reuses += 1;
-                return x;
-            }
+        if let Some(lu) = &self.lu
+            && let Some(x) = refine(lu, at, b)
+        {
+            self.reuses += 1;
+            return x;
         }
         let lu = at.partial_piv_lu();
         let mut sol = Mat::<f64>::from_fn(n, 1, |i, _| b[i]);

@@ -199,7 +199,7 @@ fn upsample(values: &[C64], n_out: usize) -> Vec<C64> {
     let half = n / 2;
     for k in 0..n {
         let c = spectrum[k] / n as f64;
-        if n % 2 == 0 && k == half {
+        if n.is_multiple_of(2) && k == half {
             padded[half] += 0.5 * c;
             padded[big - half] += 0.5 * c;
         } else if k < half || (n % 2 == 1 && k == half) {
@@ -225,7 +225,7 @@ mod tests {
                 .collect();
             let dense = upsample(&samples, 100);
             let m = dense.len();
-            assert!(m >= 100 && m % n == 0, "length {m} for n = {n}");
+            assert!(m >= 100 && m.is_multiple_of(n), "length {m} for n = {n}");
             let err = dense
                 .iter()
                 .enumerate()

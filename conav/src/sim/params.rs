@@ -103,10 +103,10 @@ impl SimParams {
         if !pos(self.atol) {
             return bad("atol", self.atol, "positive and finite");
         }
-        if let Some(h) = self.initial_step {
-            if !pos(h) {
-                return bad("initial_step", h, "positive and finite");
-            }
+        if let Some(h) = self.initial_step
+            && !pos(h)
+        {
+            return bad("initial_step", h, "positive and finite");
         }
         if self.max_step.is_nan() || self.max_step <= 0.0 {
             return bad("max_step", self.max_step, "positive (∞ allowed)");
