@@ -9,6 +9,7 @@
 //! Modules, in dependency order:
 //!
 //! * [`geometry`] — closed curves with exact derivatives, orientation, validation, point location.
+//! * [`field`] — scalar fields sampled on regular grids and their level sets (marching squares).
 //! * [`transform`] — the `Transformation` trait every workspace → sphere-world map implements.
 //! * [`conformal`] — boundary discretisation, Neumann-kernel solver, simply and multiply connected maps.
 //! * [`navigation`] — navigation function on the sphere world and its pull-back.
@@ -21,6 +22,7 @@
 
 pub mod conformal;
 pub mod control;
+pub mod field;
 pub mod figures;
 pub mod geometry;
 pub mod mission;

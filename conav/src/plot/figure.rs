@@ -4,12 +4,12 @@
 //! Building never fails; data problems (a NaN vertex of a closed curve, …) are reported by
 //! [`Figure::to_svg_string`], naming the item.
 
-use super::contour::{Closure, ContourLine, contour_lines_at};
 use super::style::{
     ContourStyle, Fill, LegendKey, LegendPosition, Marker, MarkerStyle, Stroke, TextStyle,
 };
 use super::{Bounds, PlotError, ScalarGrid, layout, output, raster, render};
 use crate::C64;
+use crate::field::{Closure, ContourLine, contour_lines_at};
 use std::path::{Path, PathBuf};
 
 /// Narrowest and widest figure accepted by [`Figure::new`], in pixels.

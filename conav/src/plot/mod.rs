@@ -7,8 +7,8 @@
 //! same on any machine. Files are written atomically.
 //!
 //! * [`bounds`] — the world rectangle ([`Bounds`]) and tick values.
-//! * [`grid`] — a sampled scalar field with NaN masking ([`ScalarGrid`]).
-//! * [`contour`] — marching-squares level sets ([`contour_lines`]).
+//! * [`ScalarGrid`] and [`contour_lines`] — sampled fields and their level sets, from
+//!   [`crate::field`] (re-exported here); `grid` adds [`ScalarGrid::sample`] over a [`Bounds`].
 //! * [`style`] — colours, palette, strokes, fills, markers, text and legend styles.
 //! * [`figure`] — the [`Figure`] builder and saving.
 //! * [`panel`] — several figures in one image ([`Panel`]).
@@ -52,11 +52,10 @@
 
 pub mod bounds;
 mod clip;
-pub mod contour;
 pub mod error;
 pub mod figure;
 mod font;
-pub mod grid;
+mod grid;
 mod layout;
 mod legend;
 mod output;
@@ -65,11 +64,11 @@ mod raster;
 mod render;
 pub mod style;
 
+pub use crate::field::contour;
+pub use crate::field::{Closure, ContourLine, ScalarGrid, contour_lines, contour_lines_at};
 pub use bounds::Bounds;
-pub use contour::{Closure, ContourLine, contour_lines, contour_lines_at};
 pub use error::PlotError;
 pub use figure::{Figure, SavedFiles, WIDTH_RANGE_PX};
-pub use grid::ScalarGrid;
 pub use panel::Panel;
 pub use render::SIMPLIFY_TOLERANCE_PX;
 pub use style::{

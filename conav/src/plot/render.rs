@@ -12,13 +12,13 @@
 
 use super::bounds::tick_label;
 use super::clip::{clip_polygon, clip_polyline, simplify};
-use super::contour::Closure;
 use super::figure::{Item, Side};
 use super::font::{self, FAMILY};
 use super::layout::*;
 use super::style::{Color, Fill, Marker, MarkerStyle, Placement, Stroke};
 use super::{Figure, PlotError};
 use crate::C64;
+use crate::field::Closure;
 use plotters::backend::SVGBackend;
 use plotters::coord::Shift;
 use plotters::drawing::{DrawingArea, IntoDrawingArea};

@@ -75,7 +75,11 @@ fn edge_id(grid: &ScalarGrid, i: usize, j: usize, side: u8) -> usize {
 fn edge_point(grid: &ScalarGrid, e: usize, level: f64) -> C64 {
     let node = e / 2;
     let (i, j) = (node % grid.nx(), node / grid.nx());
-    let (i1, j1) = if e % 2 == 0 { (i + 1, j) } else { (i, j + 1) };
+    let (i1, j1) = if e.is_multiple_of(2) {
+        (i + 1, j)
+    } else {
+        (i, j + 1)
+    };
     let (a, b) = (grid.value(i, j), grid.value(i1, j1));
     let t = ((level - a) / (b - a)).clamp(0.0, 1.0);
     let (pa, pb) = (grid.point(i, j), grid.point(i1, j1));
