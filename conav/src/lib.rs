@@ -10,6 +10,7 @@
 //!
 //! * [`geometry`] — closed curves with exact derivatives, orientation, validation, point location.
 //! * [`field`] — scalar fields sampled on regular grids and their level sets (marching squares).
+//! * [`occupancy`] — occupancy-grid maps: speck removal, distance transform, free-space contours.
 //! * [`transform`] — the `Transformation` trait every workspace → sphere-world map implements.
 //! * [`conformal`] — boundary discretisation, Neumann-kernel solver, simply and multiply connected maps.
 //! * [`navigation`] — navigation function on the sphere world and its pull-back.
@@ -27,6 +28,7 @@ pub mod figures;
 pub mod geometry;
 pub mod mission;
 pub mod navigation;
+pub mod occupancy;
 pub mod plot;
 pub mod scene;
 pub mod sim;

@@ -1,10 +1,13 @@
-//! Scene files (TOML) parsed into validated library types: the only place that reads external
-//! configuration.
+//! Scene files (TOML) and occupancy maps (map_server YAML + image) parsed into validated
+//! library types: the only place that reads external configuration.
 //!
 //! * `spec` (private) — the TOML schema as serde structs with unknown keys denied.
 //! * `shapes` (private) — shape tables → [`crate::geometry::Shape`].
 //! * [`model`] — [`Scene`] and its parts, [`Scene::load`] and [`Scene::from_toml_str`].
 //! * [`error`] — [`SceneError`], naming the file, the field and the problem.
+//! * [`occupancy_file`] — [`load_occupancy_map`]: map_server YAML → [`crate::occupancy::OccupancyGrid`],
+//!   with [`OccupancyFileError`].
+//! * [`occupancy_image`] — PGM/PNG decoding and map_server's pixel classification.
 //!
 //! The format, with defaults (angles in radians, points as `[x, y]`):
 //!
@@ -49,6 +52,8 @@
 
 pub mod error;
 pub mod model;
+pub mod occupancy_file;
+pub mod occupancy_image;
 mod shapes;
 mod spec;
 
@@ -57,3 +62,8 @@ pub use model::{
     DEFAULT_DAMPING, DEFAULT_GAIN, DEFAULT_GOAL_TOLERANCE, DEFAULT_K, DEFAULT_MASS, DEFAULT_T_MAX,
     MAX_NODES, MIN_NODES, NavigationSpec, RobotModel, RobotSpec, Scene, SimulationSpec,
 };
+pub use occupancy_file::{
+    DEFAULT_FREE_THRESH, DEFAULT_OCCUPIED_THRESH, OccupancyFileError, OccupancyFileProblem,
+    load_occupancy_map,
+};
+pub use occupancy_image::{Classification, ImageProblem, MAX_IMAGE_CELLS, MAX_IMAGE_SIDE, MapMode};

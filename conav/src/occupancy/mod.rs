@@ -1,0 +1,32 @@
+//! Occupancy-grid maps (the ROS map_server model) turned into free-space polygons: the
+//! workspace boundaries a robot of a given radius may use.
+//!
+//! * [`grid`] — [`OccupancyGrid`]: cells free, occupied or unknown, placed in the world;
+//!   world ↔ cell conversions; blocked = occupied, unknown or outside.
+//! * [`specks`] — removal of tiny blocked blobs (sensor noise).
+//! * [`distance`] — the exact Euclidean distance transform, the conservative clearance field
+//!   and exact point-to-blocked-cells distances ([`DistanceField`]).
+//! * [`polygon`] — signed area, containment and orientation of closed polylines.
+//! * [`free_space`](mod@free_space) — the connected free region around seed points at a
+//!   clearance, as an outer polygon and holes ([`FreeSpace`]).
+//! * [`paint`] — drawing synthetic maps (rectangles, disks, letter C) in world coordinates.
+//! * [`samples`] — the shipped office floor plan and a scattered-obstacles test map.
+//! * [`error`] — [`OccupancyError`].
+//!
+//! Files in the map_server format (YAML + PGM/PNG) are read by
+//! [`crate::scene::load_occupancy_map`].
+
+pub mod distance;
+pub mod error;
+pub mod free_space;
+pub mod grid;
+pub mod paint;
+pub mod polygon;
+pub mod samples;
+pub mod specks;
+
+pub use distance::{DistanceField, distance_to_blocked, squared_distance_transform};
+pub use error::OccupancyError;
+pub use free_space::{DEFAULT_MIN_HOLE_AREA, FreeSpace, FreeSpaceParams, free_space};
+pub use grid::{Cell, CellIndex, MapExtent, OccupancyGrid};
+pub use specks::{DEFAULT_MIN_SPECK_CELLS, SpeckRemoval, remove_specks};
