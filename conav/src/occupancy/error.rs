@@ -77,6 +77,19 @@ pub enum OccupancyError {
          it with occupied or unknown cells, or the image edge would be taken for a wall"
     )]
     OpenMap { name: String, index: CellIndex },
+    #[error("a free-space contour cannot be smoothed into a boundary: {message}")]
+    Smoothing { message: String },
+    #[error(
+        "the smoothed free-space boundaries keep only {kept:.4} from the blocked cells after \
+         {attempts} attempts, less than the required {required}; reduce the smoothing \
+         ({smoothing}) or the robot radius"
+    )]
+    ClearanceNotReached {
+        attempts: usize,
+        kept: f64,
+        required: f64,
+        smoothing: f64,
+    },
 }
 
 fn describe(nearest: &Option<CellIndex>) -> String {

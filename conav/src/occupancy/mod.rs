@@ -9,6 +9,8 @@
 //! * [`polygon`] — signed area, containment and orientation of closed polylines.
 //! * [`free_space`](mod@free_space) — the connected free region around seed points at a
 //!   clearance, as an outer polygon and holes ([`FreeSpace`]).
+//! * [`workspace`] — [`grid_workspace`]: the free space as smooth boundaries that keep the
+//!   robot's clearance from every blocked cell (smoothed, checked, level raised until kept).
 //! * [`paint`] — drawing synthetic maps (rectangles, disks, letter C) in world coordinates.
 //! * [`samples`] — the shipped office floor plan and a scattered-obstacles test map.
 //! * [`error`] — [`OccupancyError`].
@@ -24,9 +26,11 @@ pub mod paint;
 pub mod polygon;
 pub mod samples;
 pub mod specks;
+pub mod workspace;
 
 pub use distance::{DistanceField, distance_to_blocked, squared_distance_transform};
 pub use error::OccupancyError;
 pub use free_space::{DEFAULT_MIN_HOLE_AREA, FreeSpace, FreeSpaceParams, free_space};
 pub use grid::{Cell, CellIndex, MapExtent, OccupancyGrid};
 pub use specks::{DEFAULT_MIN_SPECK_CELLS, SpeckRemoval, remove_specks};
+pub use workspace::{DEFAULT_SMOOTHING_CELLS, GridParams, GridWorkspace, grid_workspace};

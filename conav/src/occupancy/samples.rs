@@ -27,7 +27,7 @@ pub const OFFICE_GOAL: C64 = C64::new(4.6, 3.4);
 /// meeting room, in the south-west corner, in the east corridor.
 pub const OFFICE_STARTS: [C64; 4] = [
     OFFICE_INSIDE_C,
-    C64::new(8.2, 6.3),
+    C64::new(7.2, 5.9),
     C64::new(0.8, 0.8),
     C64::new(9.3, 3.0),
 ];
@@ -54,12 +54,13 @@ pub const OFFICE_SPECKS: [C64; 4] = [
 /// ```
 ///
 /// * outer wall 0.15 m thick around (0, 0)–(10, 7); unknown outside it;
-/// * meeting-room wall from the north wall down x ∈ [6.5, 6.65] to y = 3.5, then east to
-///   x = 8.5 (door 1.35 m wide between x = 8.5 and the east wall);
+/// * meeting-room wall from the north wall down x ∈ [6.5, 6.65] to y = 4.5, then east to
+///   x = 7.3 (a wide opening, 2.55 m, between x = 7.3 and the east wall: a narrow door would
+///   make the room a conformal cavity where |T′| ~ 1e-6);
 /// * C: centre (2.0, 4.8), outer radius 0.8, thickness 0.25, mouth 0.8 m wide facing east;
 /// * desk A [3.8, 5.4] × [4.6, 5.4], desk B [3.8, 5.4] × [1.4, 2.2], desk C [8.2, 9.0] ×
 ///   [1.0, 2.4], square pillar [1.0, 1.4] × [1.4, 1.8], round pillar r = 0.25 at (6.8, 1.6),
-///   round table r = 0.6 at (8.2, 5.2);
+///   round table r = 0.5 at (8.4, 5.5);
 /// * specks of noise ([`OFFICE_SPECKS`]) that speck removal drops.
 pub fn office() -> OccupancyGrid {
     let p = C64::new;
@@ -67,15 +68,15 @@ pub fn office() -> OccupancyGrid {
     c.rect(p(0.0, 0.0), p(10.0, 7.0), Cell::Free)
         .frame(p(0.0, 0.0), p(10.0, 7.0), OFFICE_WALL, Cell::Occupied)
         // Meeting room: the wall hangs from the north wall.
-        .rect(p(6.5, 3.5), p(6.65, 6.9), Cell::Occupied)
-        .rect(p(6.5, 3.5), p(8.5, 3.65), Cell::Occupied)
+        .rect(p(6.5, 4.5), p(6.65, 6.9), Cell::Occupied)
+        .rect(p(6.5, 4.5), p(7.3, 4.65), Cell::Occupied)
         .letter_c(OFFICE_INSIDE_C, 0.8, 0.25, 0.8, 0.0, Cell::Occupied)
         .rect(p(3.8, 4.6), p(5.4, 5.4), Cell::Occupied)
         .rect(p(3.8, 1.4), p(5.4, 2.2), Cell::Occupied)
         .rect(p(8.2, 1.0), p(9.0, 2.4), Cell::Occupied)
         .rect(p(1.0, 1.4), p(1.4, 1.8), Cell::Occupied)
         .disk(p(6.8, 1.6), 0.25, Cell::Occupied)
-        .disk(p(8.2, 5.2), 0.6, Cell::Occupied);
+        .disk(p(8.4, 5.5), 0.5, Cell::Occupied);
     // Noise: single cells and a diagonal pair, well away from everything else.
     let d = C64::new(RESOLUTION, RESOLUTION);
     for (k, &s) in OFFICE_SPECKS.iter().enumerate() {

@@ -61,6 +61,16 @@ pub enum SceneProblem {
     },
     #[error("{field}: {message}")]
     Svg { field: String, message: String },
+    #[error("{message}")]
+    Conflict { message: String },
+    #[error("workspace.occupancy_map: {0}")]
+    OccupancyFile(#[source] super::OccupancyFileError),
+    #[error("workspace.occupancy_map ({map}): {error}")]
+    Occupancy {
+        map: String,
+        #[source]
+        error: crate::occupancy::OccupancyError,
+    },
     #[error("{0}")]
     Geometry(#[source] GeometryError),
     /// The region is invalid only once grown by the robot radius.

@@ -5,6 +5,7 @@
 //! * `shapes` (private) — shape tables → [`crate::geometry::Shape`].
 //! * [`model`] — [`Scene`] and its parts, [`Scene::load`] and [`Scene::from_toml_str`].
 //! * [`error`] — [`SceneError`], naming the file, the field and the problem.
+//! * `grid` (private) — `occupancy_map` scenes: the map's free space as the region.
 //! * `svg` (private) — SVG path data or an SVG file's element flattened into a closed polyline.
 //! * [`occupancy_file`] — [`load_occupancy_map`]: map_server YAML → [`crate::occupancy::OccupancyGrid`],
 //!   with [`OccupancyFileError`].
@@ -60,6 +61,7 @@
 //! each parameter means.
 
 pub mod error;
+mod grid;
 pub mod model;
 pub mod occupancy_file;
 pub mod occupancy_image;

@@ -7,10 +7,12 @@
 //! every robot start strictly inside the workspace.
 
 use super::error::{SceneError, SceneProblem};
+use super::grid::grid_region;
 use super::shapes::to_shape;
 use super::spec::{ModelName, RobotTable, SceneFile, ShapeTable, parse_table};
 use crate::C64;
 use crate::geometry::{BoundaryName, Region, Shape, offset};
+use crate::occupancy::GridWorkspace;
 use crate::transform::{BoundaryRole, Location};
 use std::path::Path;
 
@@ -36,6 +38,9 @@ pub const MAX_NODES: usize = crate::conformal::nodes::MAX_NODES;
 pub struct Scene {
     /// The workspace; `region.shape(role).kind()` names each boundary's shape.
     pub region: Region,
+    /// For scenes on a grid map (`workspace.occupancy_map`): how the map became the region —
+    /// the free space, the smoothing and the clearance kept from every blocked cell.
+    pub occupancy: Option<Box<GridWorkspace>>,
     /// The robot radius r (`workspace.robot_radius`): `region` is then the free space of the
     /// robot's centre — every obstacle grown by r, the outer boundary shrunk by r.
     pub robot_radius: Option<f64>,
@@ -162,21 +167,65 @@ impl Scene {
             let table: ShapeTable = parse_table(raw, field, text)?;
             to_shape(&table, field, base)
         };
-        let outer = shape(&file.workspace.boundary, "workspace.boundary")?;
-        let obstacles = file
-            .obstacles
-            .iter()
-            .enumerate()
-            .map(|(i, raw)| shape(raw, &format!("obstacles[{i}]")))
-            .collect::<Result<Vec<_>, _>>()?;
         let robot_radius = file
             .workspace
             .robot_radius
             .map(|r| positive("workspace.robot_radius", r))
             .transpose()?;
-        let region = match robot_radius {
-            None => Region::new(outer, obstacles).map_err(SceneProblem::Geometry)?,
-            Some(r) => grown_region(outer, obstacles, r)?,
+        let robot_tables = file
+            .robots
+            .iter()
+            .enumerate()
+            .map(|(i, raw)| parse_table::<RobotTable>(raw, &format!("robots[{i}]"), text))
+            .collect::<Result<Vec<_>, _>>()?;
+        let (region, occupancy) = match (&file.workspace.boundary, &file.workspace.occupancy_map) {
+            (Some(boundary), None) => {
+                let outer = shape(boundary, "workspace.boundary")?;
+                let obstacles = file
+                    .obstacles
+                    .iter()
+                    .enumerate()
+                    .map(|(i, raw)| shape(raw, &format!("obstacles[{i}]")))
+                    .collect::<Result<Vec<_>, _>>()?;
+                let region = match robot_radius {
+                    None => Region::new(outer, obstacles).map_err(SceneProblem::Geometry)?,
+                    Some(r) => grown_region(outer, obstacles, r)?,
+                };
+                (region, None)
+            }
+            (None, Some(map)) => {
+                if !file.obstacles.is_empty() {
+                    return Err(SceneProblem::Conflict {
+                        message: "[[obstacles]] cannot be combined with workspace.occupancy_map: \
+                                  draw them into the map image"
+                            .to_string(),
+                    });
+                }
+                let mut seeds = Vec::new();
+                if let Some(c) = file.workspace.center {
+                    seeds.push(("workspace.center".to_string(), c));
+                }
+                if let Some(nav) = &file.navigation {
+                    seeds.push(("navigation.goal".to_string(), nav.goal));
+                }
+                for (i, robot) in robot_tables.iter().enumerate() {
+                    seeds.push((format!("robots[{i}].start"), robot.start));
+                }
+                let (region, grid) = grid_region(
+                    &base.join(map),
+                    &file.workspace,
+                    robot_radius.unwrap_or(0.0),
+                    &seeds,
+                )?;
+                (region, Some(Box::new(grid)))
+            }
+            _ => {
+                return Err(SceneProblem::Conflict {
+                    message: "[workspace] needs exactly one of `boundary` (a shape) and \
+                              `occupancy_map` (a map_server YAML file)"
+                        .to_string(),
+                });
+            }
         };
 
         let workspace = &file.workspace;
@@ -208,14 +257,10 @@ impl Scene {
                 Ok(NavigationSpec { goal, k })
             })
             .transpose()?;
-        let robots = file
-            .robots
+        let robots = robot_tables
             .iter()
             .enumerate()
-            .map(|(i, raw)| {
-                let robot: RobotTable = parse_table(raw, &format!("robots[{i}]"), text)?;
-                to_robot(&region, robot_radius, i, &robot)
-            })
+            .map(|(i, robot)| to_robot(&region, robot_radius, i, robot))
             .collect::<Result<Vec<_>, _>>()?;
         let simulation = match &file.simulation {
             None => SimulationSpec::default(),
@@ -229,6 +274,7 @@ impl Scene {
         };
         Ok(Self {
             region,
+            occupancy,
             robot_radius,
             center,
             tolerance,

@@ -27,8 +27,14 @@ pub(crate) struct SceneFile {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct WorkspaceTable {
-    /// A [`ShapeTable`].
-    pub boundary: RawTable,
+    /// A [`ShapeTable`]; exactly one of `boundary` and `occupancy_map`.
+    pub boundary: Option<RawTable>,
+    /// A map_server YAML file, relative to the scene file.
+    pub occupancy_map: Option<String>,
+    /// Smoothing width of grid contours (world units).
+    pub smoothing: Option<f64>,
+    /// Blocked components of fewer cells are noise (grid maps).
+    pub min_speck_cells: Option<i64>,
     pub center: Option<[f64; 2]>,
     pub tolerance: Option<f64>,
     pub nodes: Option<i64>,

@@ -1,0 +1,55 @@
+//! `[workspace] occupancy_map = "map.yaml"`: a scene on a map_server grid map. The map is read
+//! ([`super::load_occupancy_map`]), its free space around the goal, the starts and the map
+//! centre is traced for the robot radius and smoothed into boundaries
+//! ([`crate::occupancy::grid_workspace`]), and those become the scene's [`Region`].
+
+use super::error::SceneProblem;
+use super::spec::WorkspaceTable;
+use crate::C64;
+use crate::geometry::{Region, Shape};
+use crate::occupancy::{FreeSpaceParams, GridParams, GridWorkspace, grid_workspace};
+use std::path::Path;
+
+/// The region of the grid map at `map` for a robot of radius `robot_radius` (0: a point),
+/// holding every named seed point.
+pub(crate) fn grid_region(
+    map: &Path,
+    workspace: &WorkspaceTable,
+    robot_radius: f64,
+    seeds: &[(String, [f64; 2])],
+) -> Result<(Region, GridWorkspace), SceneProblem> {
+    let grid = super::load_occupancy_map(map).map_err(SceneProblem::OccupancyFile)?;
+    let mut params = GridParams {
+        smoothing: workspace.smoothing,
+        free_space: FreeSpaceParams::default(),
+    };
+    if let Some(cells) = workspace.min_speck_cells {
+        params.free_space.min_speck_cells =
+            usize::try_from(cells).map_err(|_| SceneProblem::OutOfRange {
+                field: "workspace.min_speck_cells".to_string(),
+                value: cells as f64,
+                expected: "must be ≥ 0",
+            })?;
+    }
+    let mut named = Vec::with_capacity(seeds.len());
+    for (name, [x, y]) in seeds {
+        for (k, v) in [x, y].into_iter().enumerate() {
+            if !v.is_finite() {
+                return Err(SceneProblem::NotFinite {
+                    field: format!("{name}[{k}]"),
+                    value: *v,
+                });
+            }
+        }
+        named.push((name.clone(), C64::new(*x, *y)));
+    }
+    let describe = |error| SceneProblem::Occupancy {
+        map: map.display().to_string(),
+        error,
+    };
+    let space = grid_workspace(&grid, robot_radius, &named, &params).map_err(describe)?;
+    let outer = Shape::from(space.outer.clone());
+    let holes = space.holes.iter().cloned().map(Shape::from).collect();
+    let region = Region::new(outer, holes).map_err(SceneProblem::Geometry)?;
+    Ok((region, space))
+}
