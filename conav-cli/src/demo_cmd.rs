@@ -44,9 +44,26 @@ const FIG4: Shipped = Shipped {
     paper: Some((7, 3.0234e-14)),
 };
 
+/// The office floor plan on its grid map (`scenes/office`), with the map files it names.
+const OFFICE: Shipped = Shipped {
+    name: "scenes/office/office.toml",
+    text: include_str!("../../scenes/office/office.toml"),
+    paper: None,
+};
+const OFFICE_FILES: [(&str, &[u8]); 2] = [
+    (
+        "office.yaml",
+        include_bytes!("../../scenes/office/office.yaml"),
+    ),
+    (
+        "office.pgm",
+        include_bytes!("../../scenes/office/office.pgm"),
+    ),
+];
+
 pub fn run(args: &DemoArgs) -> Result<()> {
     let started = Instant::now();
-    let mut progress = crate::progress::StepProgress::new(3);
+    let mut progress = crate::progress::StepProgress::new(4);
     let mut staged = Staged::default();
     let mut report = String::new();
     writeln!(report, "# conav demo report\n").unwrap();
@@ -81,6 +98,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     );
 
     // Figs. 2 and 3: four kinematic robots; Fig. 4: dynamic robots with two dampings.
+    // Beyond the paper: the office grid map with a robot radius.
     for (shipped, prefix, title) in [
         (
             &FIG2,
@@ -88,9 +106,18 @@ pub fn run(args: &DemoArgs) -> Result<()> {
             "First simulation (Figs. 2 and 3): kinematic robots",
         ),
         (&FIG4, "fig4", "Second simulation (Fig. 4): dynamic robots"),
+        (
+            &OFFICE,
+            "office",
+            "Beyond the paper: an office occupancy-grid map, robot radius 0.15 m",
+        ),
     ] {
         progress.step(title);
-        let scene = load(shipped)?;
+        let scene = if prefix == "office" {
+            load_with_files(shipped, &OFFICE_FILES)?
+        } else {
+            load(shipped)?
+        };
         let (map, seconds) = timed_map(&scene, shipped.name)?;
         let outcome = simulate(&scene, &map, std::path::Path::new(shipped.name))?;
         staged.add(
@@ -111,6 +138,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         let figure_seconds = figures_started.elapsed().as_secs_f64();
         section_map(&mut report, title, shipped, &scene, &map, seconds);
         section_runs(&mut report, &outcome, figure_seconds);
+        section_grid(&mut report, &scene, &outcome);
     }
     writeln!(
         report,
@@ -131,6 +159,22 @@ pub fn run(args: &DemoArgs) -> Result<()> {
 
 fn load(shipped: &Shipped) -> Result<Scene> {
     Scene::from_toml_str(shipped.text, shipped.name).map_err(anyhow::Error::from)
+}
+
+/// A shipped scene whose map files are embedded too: written to a fresh temporary directory,
+/// read from there, and removed.
+fn load_with_files(shipped: &Shipped, files: &[(&str, &[u8])]) -> Result<Scene> {
+    let dir = std::env::temp_dir().join(format!("conav-demo-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    let loaded = (|| -> Result<Scene> {
+        for (name, bytes) in files {
+            std::fs::write(dir.join(name), bytes)
+                .with_context(|| format!("writing {}", dir.join(name).display()))?;
+        }
+        Ok(Scene::from_toml_str_in(shipped.text, shipped.name, &dir)?)
+    })();
+    std::fs::remove_dir_all(&dir).ok();
+    loaded
 }
 
 fn timed_map(scene: &Scene, name: &str) -> Result<(ConformalMap, f64)> {
@@ -230,4 +274,45 @@ fn section_runs(report: &mut String, outcome: &Outcome<'_>, figure_seconds: f64)
         outcome.seconds, figure_seconds
     )
     .unwrap();
+}
+
+/// For grid scenes: how the map became the workspace, and each robot's clearance to the
+/// occupied cells measured against the grid.
+fn section_grid(report: &mut String, scene: &Scene, outcome: &Outcome<'_>) {
+    let (Some(grid), Some(r)) = (&scene.occupancy, scene.robot_radius) else {
+        return;
+    };
+    let space = &grid.free_space;
+    let g = space.field.grid();
+    writeln!(
+        report,
+        "Grid map {}×{} cells of {} m; {} specks of noise removed ({} cells); free space traced \
+         at {:.3} m from the occupied cells and smoothed with σ = {:.3} m ({} trace(s)); the \
+         smooth boundaries keep at least {:.4} m from every occupied cell (robot radius {r} m).\n",
+        g.width(),
+        g.height(),
+        g.resolution(),
+        space.specks.specks.len(),
+        space.specks.cells(),
+        space.clearance,
+        grid.smoothing,
+        grid.attempts,
+        grid.clearance
+    )
+    .unwrap();
+    writeln!(
+        report,
+        "| robot | closest approach to an occupied cell (m) |\n|---|---|"
+    )
+    .unwrap();
+    for run in &outcome.runs {
+        let closest = run
+            .record
+            .samples
+            .iter()
+            .map(|sample| space.field.distance_to_blocked(sample.x))
+            .fold(f64::INFINITY, f64::min);
+        writeln!(report, "| {} | {closest:.4} |", robot_label(&run.robot)).unwrap();
+    }
+    writeln!(report).unwrap();
 }

@@ -358,6 +358,8 @@ fn demo_writes_the_papers_figures_and_report() {
         "fig2-workspace",
         "fig2-sphere-world",
         "fig4-workspace",
+        "office-workspace",
+        "office-sphere-world",
     ] {
         for ext in ["svg", "png"] {
             let len = std::fs::metadata(dir.join(format!("{stem}.{ext}")))
@@ -372,6 +374,8 @@ fn demo_writes_the_papers_figures_and_report() {
         "3.0234e-14",
         "GoalReached",
         "no spurious minimum",
+        "an office occupancy-grid map",
+        "closest approach to an occupied cell",
     ] {
         assert!(report.contains(needle), "report.md lacks {needle:?}");
     }
@@ -379,6 +383,13 @@ fn demo_writes_the_papers_figures_and_report() {
         !report.contains("TimeLimit") && !report.contains("Stalled"),
         "every demo robot must arrive:\n{report}"
     );
+    let office: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("office-summary.json")).unwrap(),
+    )
+    .unwrap();
+    for run in office["runs"].as_array().unwrap() {
+        assert_eq!(run["reached_goal"], true, "office: {run}");
+    }
     for name in ["fig2-summary.json", "fig4-summary.json"] {
         let v: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(dir.join(name)).unwrap()).unwrap();

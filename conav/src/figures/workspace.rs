@@ -12,7 +12,7 @@ use crate::conformal::ConformalMap;
 use crate::mission::RobotRun;
 use crate::navigation::PulledBack;
 use crate::plot::{Bounds, Color, ContourStyle, Figure, LegendPosition, ScalarGrid};
-use crate::transform::{Location, Transformation};
+use crate::transform::{BoundaryRole, Location, Transformation};
 
 /// Settings of the workspace and sphere-world figures.
 #[derive(Clone, Debug, PartialEq)]
@@ -82,7 +82,24 @@ pub fn workspace_figure(
     let region = map.region();
     let bb = region.bounding_box();
     let pad = 0.03 * bb.size().re.max(bb.size().im);
-    let bounds = Bounds::new(bb.min - C64::new(pad, pad), bb.max + C64::new(pad, pad))?;
+    // A workspace that fills its bounding box (rooms, grid maps) gets headroom for the legend,
+    // which would otherwise cover part of it; ellipses leave the corners free.
+    let corner = bb.max - 0.1 * bb.size();
+    let headroom = match (params.legend, region.locate(corner)) {
+        (
+            LegendPosition::UpperRight | LegendPosition::UpperLeft,
+            Location::Inside | Location::Outside(BoundaryRole::Obstacle(_)),
+        ) => {
+            // The plot area is about 85 % of the figure's width.
+            let per_px = (bb.size().re + 2.0 * pad) / (0.85 * f64::from(params.width_px));
+            Figure::legend_height_px(runs.len() + 2) * per_px
+        }
+        _ => 0.0,
+    };
+    let bounds = Bounds::new(
+        bb.min - C64::new(pad, pad),
+        bb.max + C64::new(pad, pad + headroom),
+    )?;
     let (nx, ny) = grid_size(&bounds, params.grid);
     let phi = nav.sphere_function();
     let field = ScalarGrid::sample(&bounds, nx, ny, |z| match map.locate(z) {

@@ -140,6 +140,12 @@ impl Figure {
     }
 
     /// Where the legend goes (default: upper right).
+    /// The height in pixels of a legend box with `entries` rows (for making room for it).
+    pub fn legend_height_px(entries: usize) -> f64 {
+        // PAD + rows of 1.45 font sizes + the inset from the plot edge (see `legend`).
+        6.0 + entries as f64 * 1.45 * super::layout::LEGEND_FONT + 12.0
+    }
+
     pub fn legend_position(mut self, position: LegendPosition) -> Figure {
         self.legend_position = position;
         self
