@@ -383,10 +383,9 @@ fn demo_writes_the_papers_figures_and_report() {
         !report.contains("TimeLimit") && !report.contains("Stalled"),
         "every demo robot must arrive:\n{report}"
     );
-    let office: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(dir.join("office-summary.json")).unwrap(),
-    )
-    .unwrap();
+    let office: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("office-summary.json")).unwrap())
+            .unwrap();
     for run in office["runs"].as_array().unwrap() {
         assert_eq!(run["reached_goal"], true, "office: {run}");
     }

@@ -150,12 +150,87 @@ fn cases() -> Vec<Case> {
             )],
             expect: &["obstacles[0]", "has no element with id \"desk\"", "\"table\""],
         },
+        grid_case(
+            "map YAML with an unknown key",
+            "image: room.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nfree_tresh: 0.2\n",
+            "",
+            &["workspace.occupancy_map", "room.yaml", "unknown field `free_tresh`"],
+        ),
+        grid_case(
+            "map YAML missing the resolution",
+            "image: room.pgm\norigin: [0, 0, 0]\n",
+            "",
+            &["room.yaml", "missing key `resolution`"],
+        ),
+        grid_case(
+            "map image missing",
+            "image: nowhere.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n",
+            "",
+            &["room.yaml", "nowhere.pgm", "cannot read it"],
+        ),
+        grid_case(
+            "goal in an occupied cell",
+            ROOM_YAML,
+            "[navigation]\ngoal = [0.05, 1.0]\n",
+            &["navigation.goal (0.05, 1) lies in an occupied cell"],
+        ),
+        grid_case(
+            "start walled off from the goal",
+            ROOM_YAML,
+            "[navigation]\ngoal = [0.8, 1.0]\n[[robots]]\nmodel = \"kinematic\"\nstart = [3.2, 1.0]\n",
+            &["robots[0].start (3.2, 1) is not connected to navigation.goal"],
+        ),
+        grid_case(
+            "no goal and no robots on a grid map",
+            ROOM_YAML,
+            "",
+            &["no seed points"],
+        ),
+        Case {
+            name: "boundary and occupancy map together",
+            scene: "[workspace]\noccupancy_map = \"room.yaml\"\nboundary = { shape = \"circle\", center = [0, 0], radius = 1 }\n".into(),
+            files: vec![],
+            expect: &["exactly one of `boundary`", "`occupancy_map`"],
+        },
         case(
             "bad node count",
             room("nodes = 100", ""),
             &["workspace.nodes = 100 must be a power of two"],
         ),
     ]
+}
+
+/// A 4 m × 2 m walled room at 0.1 m cells with a full-height wall at x ∈ [2.0, 2.2] cutting it
+/// in two: (0.8, 1) and (3.2, 1) are on opposite sides.
+fn room_pgm() -> Vec<u8> {
+    let (w, h) = (44usize, 24usize);
+    let mut bytes = format!("P5\n{w} {h}\n255\n").into_bytes();
+    for row in 0..h {
+        for col in 0..w {
+            let (x, y) = (
+                col as f64 * 0.1 - 0.2 + 0.05,
+                (h - 1 - row) as f64 * 0.1 - 0.2 + 0.05,
+            );
+            let wall = x < 0.1 || y < 0.1 || x > 3.9 || y > 1.9 || (2.0..2.2).contains(&x);
+            bytes.push(if wall { 0 } else { 254 });
+        }
+    }
+    bytes
+}
+
+const ROOM_YAML: &str = "image: room.pgm\nresolution: 0.1\norigin: [-0.2, -0.2, 0]\n";
+
+/// A scene on the room grid map with YAML text `yaml` and the tables `rest`.
+fn grid_case(name: &'static str, yaml: &str, rest: &str, expect: &'static [&'static str]) -> Case {
+    Case {
+        name,
+        scene: format!("[workspace]\noccupancy_map = \"room.yaml\"\n{rest}"),
+        files: vec![
+            ("room.yaml", yaml.as_bytes().to_vec()),
+            ("room.pgm", room_pgm()),
+        ],
+        expect,
+    }
 }
 
 /// Writes the case into a fresh directory and returns the scene path.
