@@ -9,7 +9,7 @@
 //! * [`smooth`] — [`SmoothCurve`], a dense trigonometric polynomial: Gaussian-smoothed
 //!   polylines and interpolated samples, the form of every boundary not given by a formula.
 //! * [`polygon`] — rounded polygons (corner radius → smoothing width).
-//! * [`offset`] — curves moved along their normal (robot radius); too-tight bends trimmed
+//! * [`mod@offset`] — curves moved along their normal (robot radius); too-tight bends trimmed
 //!   (`loops`, private: loop removal from closed polylines) and rounded on the safe side.
 //!   (`loops`, private: loop removal from closed polylines) and rounded on the safe side.
 //! * [`shape`] — [`Shape`], the enum over all shapes.

@@ -12,7 +12,7 @@
 //!
 //! Where 1 + dκ reaches 0 (a concave bend of an obstacle tighter than d, a convex bend of the
 //! outer boundary tighter than |d|), the raw offset forms swallowtails, and the true offset
-//! has a corner there. Then the raw offset polyline is trimmed ([`super::loops`]) and rounded by
+//! has a corner there. Then the raw offset polyline is trimmed (`loops`) and rounded by
 //! Gaussian smoothing of width |d|/3. Such corners are convex corners of the free space, so the
 //! rounding moves them into the free space — the safe side; elsewhere it may cut arcs by
 //! ~σ²/2ρ, so the result is checked against the original curve (every point at least |d| from

@@ -21,7 +21,7 @@
 //!   smooth periodic curve (FFT), truncated where the spectrum has decayed.
 //!
 //! Evaluation costs O(K): e^{ikt} by repeated multiplication, restarted from an exact `cis`
-//! every [`RESTART`] terms so that rounding stays at a few ulps.
+//! every 32 terms so that rounding stays at a few ulps.
 
 use super::Curve;
 use super::error::ShapeError;

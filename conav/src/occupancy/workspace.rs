@@ -1,5 +1,5 @@
 //! A grid map's free space as smooth workspace boundaries that keep a robot's clearance: the
-//! free-space polygons ([`super::free_space`]) rounded by Gaussian smoothing into entire curves
+//! free-space polygons ([`mod@super::free_space`]) rounded by Gaussian smoothing into entire curves
 //! the conformal engine resolves to machine precision, and checked against the grid.
 //!
 //! Algorithm:

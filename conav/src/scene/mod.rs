@@ -16,6 +16,12 @@
 //! ```toml
 //! [workspace]
 //! boundary = { shape = "ellipse", center = [0, 0], semi_axes = [1.6, 1.3], angle = 0.0 }
+//! # or, instead of `boundary` and [[obstacles]], a ROS map_server grid map:
+//! # occupancy_map = "map.yaml"  # relative to the scene file; occupied and unknown cells are
+//! #                             # obstacles; the free space around the goal, the starts and
+//! #                             # `center` is the workspace, its contours smoothed
+//! # smoothing = 0.2             # grid maps: smoothing width (default 4 cells)
+//! # min_speck_cells = 4         # grid maps: blocked blobs of fewer cells are noise (0: keep all)
 //! center = [0.0, 0.0]   # optional map centre z_c (default: Region::default_center)
 //! tolerance = 1e-13     # optional stopping tolerance of the map iteration
 //! nodes = 512           # optional expert override: nodes per boundary, power of two, 16..=4096
