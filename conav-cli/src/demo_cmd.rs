@@ -133,6 +133,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
             &mut staged,
             &outcome.mission,
             &outcome.runs,
+            &scene,
             prefix,
         )?;
         let figure_seconds = figures_started.elapsed().as_secs_f64();

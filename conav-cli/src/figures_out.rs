@@ -3,8 +3,8 @@
 use anyhow::{Context, Result};
 use conav::conformal::{ConformalMap, KoebeParams};
 use conav::figures::{
-    FigureSet, NavigationFigureParams, PolarGridParams, SweepParams, first_sweep, polar_grid,
-    sphere_world_figure, workspace_figure,
+    FigureSet, NavigationFigureParams, PolarGridParams, SweepParams, blocked_cells, first_sweep,
+    polar_grid, sphere_world_figure, workspace_figure,
 };
 use conav::mission::{Mission, RobotRun};
 use conav::plot::Figure;
@@ -53,21 +53,23 @@ fn add_set(staged: &mut Staged, file: &str, set: &FigureSet) -> Result<()> {
     Ok(())
 }
 
-/// The workspace figure (level sets of φ∘T, trajectories; the paper's Figs. 2 and 4) and the
-/// sphere-world figure (Fig. 3) of a mission.
+/// The workspace figure (level sets of φ∘T, trajectories; the paper's Figs. 2 and 4; for grid
+/// maps with the blocked cells) and the sphere-world figure (Fig. 3) of a mission.
 pub fn add_mission_figures(
     staged: &mut Staged,
     mission: &Mission<'_>,
     runs: &[RobotRun],
+    scene: &Scene,
     prefix: &str,
 ) -> Result<()> {
     let params = NavigationFigureParams::default();
     let nav = mission.navigation();
-    add_figure(
-        staged,
-        &name(prefix, "workspace"),
-        &workspace_figure(nav, runs, &params)?,
-    )?;
+    let mut workspace = workspace_figure(nav, runs, &params)?;
+    // Grid maps: the real walls under the smoothed, grown boundaries.
+    if let Some(grid) = &scene.occupancy {
+        blocked_cells(&mut workspace, grid.free_space.field.grid());
+    }
+    add_figure(staged, &name(prefix, "workspace"), &workspace)?;
     add_figure(
         staged,
         &name(prefix, "sphere-world"),

@@ -46,7 +46,13 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         "summary.json",
         format!("{:#}\n", summary_json(&scene, &map, &outcome)),
     );
-    crate::figures_out::add_mission_figures(&mut staged, &outcome.mission, &outcome.runs, "")?;
+    crate::figures_out::add_mission_figures(
+        &mut staged,
+        &outcome.mission,
+        &outcome.runs,
+        &scene,
+        "",
+    )?;
     let written = staged.commit(&args.out)?;
     print_outcome(&scene, &outcome.runs);
     println!("wrote {} files to {}", written.len(), args.out.display());

@@ -1,7 +1,8 @@
 //! Microsecond queries: one (T, T′) evaluation by the compact evaluator (resampled, and with
 //! every node) against the reference composition, the checked evaluation, the inverse map, and
 //! batches of 10⁶ points, on exact domains with 4 and 12 obstacles (images of circle domains
-//! under w + a w², Fourier boundaries).
+//! under w + a w², Fourier boundaries), and on the shipped scenes paper-fig2 and
+//! twelve-ellipses (with the control query).
 
 use std::hint::black_box;
 
@@ -98,6 +99,66 @@ fn single_point(c: &mut Criterion) {
     group.finish();
 }
 
+/// The shipped scenes of the targets: the paper's first simulation (paper-fig2) and
+/// twelve elliptical obstacles, on random workspace points.
+fn shipped(c: &mut Criterion) {
+    use conav::control::Kinematic;
+    use conav::navigation::PulledBack;
+    use conav::scene::Scene;
+    for name in ["paper-fig2", "twelve-ellipses"] {
+        let path = format!("{}/../scenes/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+        let scene = Scene::load(&path).expect("shipped scene");
+        let map = ConformalMap::compute(
+            &scene.region,
+            scene.center,
+            &KoebeParams::default(),
+            &mut |_| {},
+        )
+        .expect("map");
+        let goal = scene.navigation.map_or(C64::new(0.0, 0.0), |n| n.goal);
+        let nav = PulledBack::new(&map, goal, 6).expect("goal inside");
+        let robot = Kinematic::new(1.0).expect("gain");
+        // Interior points: a Halton-like lattice kept where the region says inside.
+        let bb = scene.region.bounding_box();
+        let zs: Vec<C64> = (0..4000)
+            .map(|k| {
+                let (u, v) = ((k as f64 * 0.618_034) % 1.0, (k as f64 * 0.754_878) % 1.0);
+                bb.min + C64::new(u * bb.size().re, v * bb.size().im)
+            })
+            .filter(|&z| scene.region.locate(z) == conav::transform::Location::Inside)
+            .take(512)
+            .collect();
+        let ws: Vec<C64> = zs.iter().map(|&z| map.eval_unchecked(z).w).collect();
+        eprintln!(
+            "{name}: {} compact nodes of {}",
+            map.compact_report().kept_nodes(),
+            map.compact_report().built_nodes()
+        );
+        let mut group = c.benchmark_group(format!("shipped_{name}"));
+        let composed = map.composed();
+        let mut f = cycling(&zs, |z| composed.eval(z));
+        group.bench_function("eval_compact", |b| b.iter(&mut f));
+        let mut f = cycling(&zs, |z| composed.eval_composed(z));
+        group.bench_function("eval_composed", |b| b.iter(&mut f));
+        let mut f = cycling(&zs, |z| map.eval(z));
+        group.bench_function("eval_checked", |b| b.iter(&mut f));
+        let mut f = cycling(&zs, |z| robot.query(&nav, z));
+        group.bench_function("control_query", |b| b.iter(&mut f));
+        let mut f = cycling(&ws, |w| map.eval_inverse(w));
+        group.bench_function("inverse", |b| b.iter(&mut f));
+        group.finish();
+        let mut group = c.benchmark_group(format!("shipped_{name}_batch_1e6"));
+        group.sample_size(10);
+        let many: Vec<C64> = (0..1_000_000).map(|k| zs[k % zs.len()]).collect();
+        let many_w: Vec<C64> = (0..1_000_000).map(|k| ws[k % ws.len()]).collect();
+        group.bench_function("eval", |b| b.iter(|| black_box(map.eval_batch(&many))));
+        group.bench_function("inverse", |b| {
+            b.iter(|| black_box(map.eval_inverse_batch(&many_w)))
+        });
+        group.finish();
+    }
+}
+
 fn batches(c: &mut Criterion) {
     const N: usize = 1_000_000;
     let mut group = c.benchmark_group("batch_1e6");
@@ -120,6 +181,6 @@ criterion_group! {
     name = fast;
     // No plots: the workspace's plotters has no registered font for criterion's charts.
     config = Criterion::default().without_plots();
-    targets = single_point, batches
+    targets = single_point, batches, shipped
 }
 criterion_main!(fast);

@@ -46,17 +46,21 @@ fn value(range: std::ops::Range<f64>) -> impl Strategy<Value = String> {
 
 /// A scene with random obstacles (often overlapping, outside, degenerate or non-finite).
 fn random_scene() -> impl Strategy<Value = String> {
-    let obstacle = (0u8..4, value(-1.0..1.0), value(-0.8..0.8), value(0.05..0.4), value(0.02..0.3), value(0.5..3.0))
+    let obstacle = (0u8..6, value(-1.0..1.0), value(-0.8..0.8), value(0.05..0.4), value(0.02..0.3), value(0.5..3.0))
         .prop_map(|(kind, a, b, c, d, e)| match kind {
+            // Polygons and SVG paths from the same numbers: often self-intersecting or degenerate.
+            4 => format!("[[obstacles]]\nshape = \"polygon\"\nvertices = [[{a}, {b}], [{c}, {b}], [{c}, {d}], [{a}, {e}]]\ncorner_radius = {d}\n"),
+            5 => format!("[[obstacles]]\nshape = \"svg\"\npath = \"M {a} {b} l {c} 0 q {d} {e} {a} {c} Z\"\n"),
             0 => format!("[[obstacles]]\nshape = \"circle\"\ncenter = [{a}, {b}]\nradius = {c}\n"),
             1 => format!("[[obstacles]]\nshape = \"ellipse\"\ncenter = [{a}, {b}]\nsemi_axes = [{c}, {d}]\nangle = {e}\n"),
             2 => format!("[[obstacles]]\nshape = \"letter_c\"\ncenter = [{a}, {b}]\nradius = {c}\nhalf_width = {d}\nopening = {e}\n"),
             _ => format!("[[obstacles]]\nshape = \"fourier\"\ncoefficients = [[0, {a}, {b}], [1, {c}, 0], [-1, {d}, 0], [3, 0.01, 0]]\n"),
         });
     let goal = prop_oneof![3 => Just(("0.0".to_string(), "1.2".to_string())), 1 => (value(-2.0..2.0), value(-2.0..2.0))];
-    (value(1.5..3.0), value(1.5..3.0), proptest::collection::vec(obstacle, 0..4), goal).prop_map(|(a, b, obstacles, (gx, gy))| {
+    let radius = prop_oneof![3 => Just(String::new()), 1 => value(0.01..0.1).prop_map(|r| format!("robot_radius = {r}\n"))];
+    (value(1.5..3.0), value(1.5..3.0), proptest::collection::vec(obstacle, 0..4), goal, radius).prop_map(|(a, b, obstacles, (gx, gy), radius)| {
         format!(
-            "[workspace]\nboundary = {{ shape = \"ellipse\", center = [0, 0], semi_axes = [{a}, {b}] }}\n{}[navigation]\ngoal = [{gx}, {gy}]\n",
+            "[workspace]\n{radius}boundary = {{ shape = \"ellipse\", center = [0, 0], semi_axes = [{a}, {b}] }}\n{}[navigation]\ngoal = [{gx}, {gy}]\n",
             obstacles.concat()
         )
     })

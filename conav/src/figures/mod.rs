@@ -2,6 +2,7 @@
 //! top of [`crate::plot`]. Every function returns plain figures; saving is the caller's job.
 //!
 //! * [`workspace`] — level sets of φ∘T, obstacles and trajectories in the workspace (Figs. 2, 4).
+//! * [`cells`] — a grid map's blocked cells drawn over a workspace figure.
 //! * [`sphere`] — level sets of φ and the trajectories mapped through T (Fig. 3).
 //! * [`sweep`] — the boundaries after each step of the first Koebe sweep (Fig. 1).
 //! * [`polar`] — a polar grid around z_c and its image under T.
@@ -48,6 +49,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod cells;
 mod draw;
 pub mod error;
 pub mod levels;
@@ -58,6 +60,7 @@ pub mod sweep;
 pub mod trajectory;
 pub mod workspace;
 
+pub use cells::blocked_cells;
 pub use draw::robot_label;
 pub use error::FigureError;
 pub use levels::{DEFAULT_LEVEL_COUNT, navigation_levels};
