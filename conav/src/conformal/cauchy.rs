@@ -308,39 +308,64 @@ impl Group {
     }
 }
 
-/// The sums over every group, each by its series where that converges, else directly, added
-/// in group order.
+/// The sums over every group: by its series where that converges and is cheaper than the
+/// group's direct sum, else directly. The direct groups share one set of lane accumulators
+/// (reduced once at the end: a reduction per group cost more than a small group's sum).
 #[inline(always)]
 fn all_sums(groups: &[Group], z: C64) -> Sums {
-    let mut total = Sums {
+    let mut acc = Accumulators::default();
+    let mut far = Sums {
         den: C64::new(0.0, 0.0),
         f: C64::new(0.0, 0.0),
         d: C64::new(0.0, 0.0),
         close2: 0.0,
     };
     for g in groups {
-        let part = match g.far.as_ref().and_then(|far| far.sums(z)) {
-            Some(s) => Sums {
-                den: s.den,
-                f: s.f,
-                d: s.d,
-                close2: s.close2,
-            },
-            None => sums(&g.blocks, z),
-        };
-        total.den += part.den;
-        total.f += part.f;
-        total.d += part.d;
-        total.close2 = total.close2.max(part.close2);
+        match g.far.as_ref().and_then(|f| f.sums(z, g.blocks.len())) {
+            Some(s) => {
+                far.den += s.den;
+                far.f += s.f;
+                far.d += s.d;
+                far.close2 = far.close2.max(s.close2);
+            }
+            None => accumulate(&mut acc, &g.blocks, z),
+        }
     }
-    total
+    let direct = acc.total();
+    Sums {
+        den: direct.den + far.den,
+        f: direct.f + far.f,
+        d: direct.d + far.d,
+        close2: direct.close2.max(far.close2),
+    }
+}
+
+/// Per-lane partial sums of the direct loop.
+#[derive(Default)]
+struct Accumulators {
+    sums: [[f64; LANES]; 6],
+    close2: [f64; LANES],
+}
+
+impl Accumulators {
+    /// The lanes added in a fixed order.
+    #[inline(always)]
+    fn total(&self) -> Sums {
+        let total = |a: &[f64; LANES]| a.iter().fold(0.0, |s, v| s + v);
+        let a = &self.sums;
+        Sums {
+            den: C64::new(total(&a[0]), total(&a[1])),
+            f: C64::new(total(&a[2]), total(&a[3])),
+            d: C64::new(total(&a[4]), total(&a[5])),
+            close2: self.close2.iter().fold(0.0, |m, &v| m.max(v)),
+        }
+    }
 }
 
 /// The loop; `inline(always)` so that each caller compiles it for its own instruction set.
 #[inline(always)]
-fn sums(blocks: &[Block], z: C64) -> Sums {
-    let mut acc = [[0.0f64; LANES]; 6];
-    let mut close2 = [0.0f64; LANES];
+fn accumulate(acc: &mut Accumulators, blocks: &[Block], z: C64) {
+    let (sums, close2) = (&mut acc.sums, &mut acc.close2);
     for b in blocks {
         for l in 0..LANES {
             let ex = b.x[l] - z.re;
@@ -349,21 +374,14 @@ fn sums(blocks: &[Block], z: C64) -> Sums {
             // c = 1/(η − z) = conj(η − z)/|η − z|²
             let cr = ex * inv;
             let ci = -(ey * inv);
-            acc[0][l] += b.wr[l] * cr - b.wi[l] * ci;
-            acc[1][l] += b.wr[l] * ci + b.wi[l] * cr;
-            acc[2][l] += b.fr[l] * cr - b.fi[l] * ci;
-            acc[3][l] += b.fr[l] * ci + b.fi[l] * cr;
-            acc[4][l] += b.dr[l] * cr - b.di[l] * ci;
-            acc[5][l] += b.dr[l] * ci + b.di[l] * cr;
+            sums[0][l] += b.wr[l] * cr - b.wi[l] * ci;
+            sums[1][l] += b.wr[l] * ci + b.wi[l] * cr;
+            sums[2][l] += b.fr[l] * cr - b.fi[l] * ci;
+            sums[3][l] += b.fr[l] * ci + b.fi[l] * cr;
+            sums[4][l] += b.dr[l] * cr - b.di[l] * ci;
+            sums[5][l] += b.dr[l] * ci + b.di[l] * cr;
             close2[l] = close2[l].max(b.ww[l] * inv);
         }
-    }
-    let total = |a: &[f64; LANES]| a.iter().fold(0.0, |s, v| s + v);
-    Sums {
-        den: C64::new(total(&acc[0]), total(&acc[1])),
-        f: C64::new(total(&acc[2]), total(&acc[3])),
-        d: C64::new(total(&acc[4]), total(&acc[5])),
-        close2: close2.iter().fold(0.0, |m, &v| m.max(v)),
     }
 }
 

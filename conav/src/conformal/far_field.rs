@@ -10,10 +10,12 @@
 //! ```
 //!
 //! The scaled coefficients are bounded by Σ_j |a_j|, so after p terms with ratio q = |v| (or
-//! |u|) the tail is at most Σ|a_j|/dist · q^p/(1 − q): the series is used with the fewest p for
-//! which q^p/(1 − q) ≤ [`SERIES_TOLERANCE`], when that p is at most [`MAX_TERMS`] (q ≲ 0.45,
-//! points ≥ 2.2 R from an obstacle's centre), and the direct sum is used otherwise. The
-//! truncation error is then below the rounding of the direct sum itself.
+//! |u|) the tail is at most Σ|a_j|/dist · q^p/(1 − q): the series is used with the fewest
+//! blocks of eight terms for which q^p/(1 − q) ≤ [`SERIES_TOLERANCE`], when that is at most
+//! [`MAX_TERMS`] (q ≲ 0.45, points ≥ 2.2 R from an obstacle's centre) *and* cheaper than the
+//! boundary's direct sum (a block of terms costs about a block of eight nodes, plus a fixed
+//! setup); the direct sum is used otherwise. The truncation error is then below the rounding
+//! of the direct sum itself.
 
 use crate::C64;
 
@@ -43,9 +45,12 @@ pub struct FarField {
     blocks: Vec<CoefficientBlock>,
     /// max_j |w_j|, for the closeness bound.
     max_weight: f64,
-    /// ln q at which [`MAX_TERMS`] terms just suffice; precomputed threshold on q.
-    max_ratio: f64,
+    /// For b = 1..=MAX_TERMS/8: the largest q² at which 8b terms reach [`SERIES_TOLERANCE`].
+    max_ratio2: [f64; MAX_TERMS / LANES],
 }
+
+/// Direct-sum blocks a series costs beyond its own blocks (centre offset, division, powers).
+const SERIES_SETUP_BLOCKS: usize = 2;
 
 /// Powers per block of coefficients.
 const LANES: usize = 8;
@@ -104,16 +109,20 @@ impl FarField {
             }
         }
         let max_weight = a[0].iter().map(|w| w.norm()).fold(0.0, f64::max);
-        // Largest q with q^MAX_TERMS/(1 − q) ≤ tolerance, by bisection (done once).
-        let (mut lo, mut hi) = (0.0f64, 1.0f64);
-        for _ in 0..60 {
-            let q = 0.5 * (lo + hi);
-            if q.powi(MAX_TERMS as i32) / (1.0 - q) <= SERIES_TOLERANCE {
-                lo = q;
-            } else {
-                hi = q;
+        // Largest q with q^p/(1 − q) ≤ tolerance for p = 8, 16, …, by bisection (done once).
+        let max_ratio2 = std::array::from_fn(|b| {
+            let p = (LANES * (b + 1)) as i32;
+            let (mut lo, mut hi) = (0.0f64, 1.0f64);
+            for _ in 0..60 {
+                let q = 0.5 * (lo + hi);
+                if q.powi(p) / (1.0 - q) <= SERIES_TOLERANCE {
+                    lo = q;
+                } else {
+                    hi = q;
+                }
             }
-        }
+            lo * lo
+        });
         let mut blocks = vec![CoefficientBlock::default(); MAX_TERMS / LANES];
         for (p, c) in coefficients.iter().enumerate() {
             for (s, c) in c.iter().enumerate() {
@@ -127,7 +136,7 @@ impl FarField {
             radius,
             blocks,
             max_weight,
-            max_ratio: lo,
+            max_ratio2,
         })
     }
 
@@ -174,29 +183,30 @@ impl FarField {
         [0, 1, 2].map(|s| C64::new(total(&acc[s][0]), total(&acc[s][1])))
     }
 
-    /// The three sums at z, or `None` when z is too near the nodes for the series.
+    /// The three sums at z, or `None` when z is too near the nodes for the series or the
+    /// series would cost more than the direct sum over `direct_blocks` blocks of eight nodes.
     #[inline(always)]
-    pub fn sums(&self, z: C64) -> Option<FarSums> {
+    pub fn sums(&self, z: C64, direct_blocks: usize) -> Option<FarSums> {
         let offset = z - self.center;
-        let distance = offset.norm();
-        let (x, q) = match self.side {
-            Side::Exterior => {
-                let x = self.radius / offset;
-                (x, self.radius / distance)
-            }
-            Side::Interior => (offset / self.radius, distance / self.radius),
+        let d2 = offset.norm_sqr();
+        let r2 = self.radius * self.radius;
+        // q² = R²/|z − c|² (exterior) or |z − c|²/r² (interior), without a square root.
+        let q2 = match self.side {
+            Side::Exterior => r2 / d2,
+            Side::Interior => d2 / r2,
         };
-        // NaN (z not finite) fails the comparison too.
-        if q.is_nan() || q > self.max_ratio {
+        // Fewest blocks of eight terms whose truncation error is below the tolerance; a block
+        // of series terms costs about as much as a block of direct nodes, plus a fixed setup.
+        let blocks = self.max_ratio2.iter().position(|&m| q2 <= m)? + 1;
+        if blocks + SERIES_SETUP_BLOCKS > direct_blocks {
             return None;
         }
-        // Fewest terms with q^p/(1 − q) ≤ tolerance.
-        let terms = if q == 0.0 {
-            1
-        } else {
-            (((SERIES_TOLERANCE * (1.0 - q)).ln() / q.ln()).ceil() as usize).clamp(1, MAX_TERMS)
+        let distance = d2.sqrt();
+        let x = match self.side {
+            Side::Exterior => self.radius / offset,
+            Side::Interior => offset / self.radius,
         };
-        let acc = self.series(x, terms.div_ceil(LANES));
+        let acc = self.series(x, blocks);
         let (scale, gap) = match self.side {
             // −(1/R) v Σ Â_p v^p.
             Side::Exterior => (-x / self.radius, distance - self.radius),
@@ -243,7 +253,9 @@ mod tests {
             let mut used = 0;
             for k in 0..400 {
                 let z = C64::from_polar(0.02 + 0.004 * k as f64, 2.4 * k as f64);
-                let Some(s) = far.sums(z) else { continue };
+                let Some(s) = far.sums(z, usize::MAX) else {
+                    continue;
+                };
                 used += 1;
                 for (got, weights) in [(s.den, &a), (s.f, &b), (s.d, &c)] {
                     let exact = direct(eta, weights, z);
