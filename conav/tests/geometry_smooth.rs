@@ -201,3 +201,57 @@ goal = [1, 1]
     let map = default_map(&scene);
     assert!(boundary_residual(&map, 4000) < 1e-10);
 }
+
+#[test]
+fn grown_obstacles_that_meet_are_merged_and_keep_the_radius() {
+    // Two unit circles 0.5 apart: grown by 0.3 they overlap, so they merge; the ellipse and
+    // the room keep their distance.
+    let text = r#"
+[workspace]
+robot_radius = 0.3
+boundary = { shape = "polygon", vertices = [[0, 0], [10, 0], [10, 7], [0, 7]], corner_radius = 0.5 }
+[[obstacles]]
+shape = "circle"
+center = [3, 3]
+radius = 1
+[[obstacles]]
+shape = "circle"
+center = [5.5, 3]
+radius = 1
+[[obstacles]]
+shape = "ellipse"
+center = [8, 5]
+semi_axes = [1, 0.5]
+[navigation]
+goal = [1, 1]
+[[robots]]
+model = "kinematic"
+start = [8, 1.5]
+speed = 0.5
+"#;
+    let scene = Scene::from_toml_str(text, "merge.toml").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(scene.region.obstacle_count(), 2, "the two circles merge");
+    assert!(scene.occupancy.is_some());
+    assert_eq!(
+        scene.region.shape(BoundaryRole::Obstacle(0)).kind(),
+        "merged"
+    );
+    // Every boundary point at least 0.3 from the original shapes (exact distances).
+    let original = Scene::from_toml_str(&text.replace("robot_radius = 0.3\n", ""), "o.toml")
+        .unwrap_or_else(|e| panic!("{e}"))
+        .region;
+    let mut nearest = f64::INFINITY;
+    for role in scene.region.roles() {
+        let curve = scene.region.boundary(role);
+        for j in 0..4000 {
+            let p = curve.point(std::f64::consts::TAU * j as f64 / 4000.0);
+            for other in original.roles() {
+                nearest = nearest.min(original.nearest(other, p).distance);
+            }
+        }
+    }
+    eprintln!("merged boundaries: {nearest:.4} from the original shapes (robot radius 0.3)");
+    assert!((0.3..0.45).contains(&nearest), "{nearest}");
+    let map = default_map(&scene);
+    assert!(boundary_residual(&map, 4000) < 1e-10);
+}

@@ -247,6 +247,11 @@ impl SmoothCurve {
         Self::from_coefficients(kind, coefficients)
     }
 
+    /// The same curve, named `kind`.
+    pub fn with_kind(self, kind: &'static str) -> Self {
+        Self { kind, ..self }
+    }
+
     /// The scene kind this curve came from (`polygon`, `svg`, `occupancy contour`, …).
     pub fn kind(&self) -> &'static str {
         self.kind

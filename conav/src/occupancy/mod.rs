@@ -11,6 +11,8 @@
 //!   clearance, as an outer polygon and holes ([`FreeSpace`]).
 //! * [`workspace`] — [`grid_workspace`]: the free space as smooth boundaries that keep the
 //!   robot's clearance from every blocked cell (smoothed, checked, level raised until kept).
+//! * [`raster`] — [`rasterize`]: a region as a grid whose blocked cells cover every obstacle
+//!   (for merging obstacles grown by a robot radius).
 //! * [`paint`] — drawing synthetic maps (rectangles, disks, letter C) in world coordinates.
 //! * [`samples`] — the shipped office floor plan and a scattered-obstacles test map.
 //! * [`error`] — [`OccupancyError`].
@@ -24,6 +26,7 @@ pub mod free_space;
 pub mod grid;
 pub mod paint;
 pub mod polygon;
+pub mod raster;
 pub mod samples;
 pub mod specks;
 pub mod workspace;
@@ -32,5 +35,6 @@ pub use distance::{DistanceField, distance_to_blocked, squared_distance_transfor
 pub use error::OccupancyError;
 pub use free_space::{DEFAULT_MIN_HOLE_AREA, FreeSpace, FreeSpaceParams, free_space};
 pub use grid::{Cell, CellIndex, MapExtent, OccupancyGrid};
+pub use raster::rasterize;
 pub use specks::{DEFAULT_MIN_SPECK_CELLS, SpeckRemoval, remove_specks};
 pub use workspace::{DEFAULT_SMOOTHING_CELLS, GridParams, GridWorkspace, grid_workspace};

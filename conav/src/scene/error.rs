@@ -63,6 +63,18 @@ pub enum SceneProblem {
     Svg { field: String, message: String },
     #[error("{message}")]
     Conflict { message: String },
+    /// Grown boundaries met, and merging them on a grid failed too.
+    #[error(
+        "with workspace.robot_radius = {robot_radius}, {grown}; merging the grown obstacles \
+         failed: {merge}"
+    )]
+    Merged {
+        robot_radius: f64,
+        /// Boxed: both errors carry points and names.
+        grown: Box<GeometryError>,
+        #[source]
+        merge: Box<crate::occupancy::OccupancyError>,
+    },
     #[error("workspace.occupancy_map: {0}")]
     OccupancyFile(#[source] super::OccupancyFileError),
     #[error("workspace.occupancy_map ({map}): {error}")]

@@ -16,7 +16,7 @@ pub(crate) fn grid_region(
     map: &Path,
     workspace: &WorkspaceTable,
     robot_radius: f64,
-    seeds: &[(String, [f64; 2])],
+    seeds: &[(String, C64)],
 ) -> Result<(Region, GridWorkspace), SceneProblem> {
     let grid = super::load_occupancy_map(map).map_err(SceneProblem::OccupancyFile)?;
     let mut params = GridParams {
@@ -31,23 +31,11 @@ pub(crate) fn grid_region(
                 expected: "must be ≥ 0",
             })?;
     }
-    let mut named = Vec::with_capacity(seeds.len());
-    for (name, [x, y]) in seeds {
-        for (k, v) in [x, y].into_iter().enumerate() {
-            if !v.is_finite() {
-                return Err(SceneProblem::NotFinite {
-                    field: format!("{name}[{k}]"),
-                    value: *v,
-                });
-            }
-        }
-        named.push((name.clone(), C64::new(*x, *y)));
-    }
     let describe = |error| SceneProblem::Occupancy {
         map: map.display().to_string(),
         error,
     };
-    let space = grid_workspace(&grid, robot_radius, &named, &params).map_err(describe)?;
+    let space = grid_workspace(&grid, robot_radius, seeds, &params).map_err(describe)?;
     let outer = Shape::from(space.outer.clone());
     let holes = space.holes.iter().cloned().map(Shape::from).collect();
     let region = Region::new(outer, holes).map_err(SceneProblem::Geometry)?;

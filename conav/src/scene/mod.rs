@@ -6,6 +6,7 @@
 //! * [`model`] — [`Scene`] and its parts, [`Scene::load`] and [`Scene::from_toml_str`].
 //! * [`error`] — [`SceneError`], naming the file, the field and the problem.
 //! * `grid` (private) — `occupancy_map` scenes: the map's free space as the region.
+//! * `grown` (private) — `robot_radius`: offset boundaries, merged on a grid where they meet.
 //! * `svg` (private) — SVG path data or an SVG file's element flattened into a closed polyline.
 //! * [`occupancy_file`] — [`load_occupancy_map`]: map_server YAML → [`crate::occupancy::OccupancyGrid`],
 //!   with [`OccupancyFileError`].
@@ -68,6 +69,7 @@
 
 pub mod error;
 mod grid;
+mod grown;
 pub mod model;
 pub mod occupancy_file;
 pub mod occupancy_image;

@@ -8,10 +8,11 @@
 
 use super::error::{SceneError, SceneProblem};
 use super::grid::grid_region;
+use super::grown::grown_region;
 use super::shapes::to_shape;
 use super::spec::{ModelName, RobotTable, SceneFile, ShapeTable, parse_table};
 use crate::C64;
-use crate::geometry::{BoundaryName, Region, Shape, offset};
+use crate::geometry::{BoundaryName, Region};
 use crate::occupancy::GridWorkspace;
 use crate::transform::{BoundaryRole, Location};
 use std::path::Path;
@@ -178,6 +179,7 @@ impl Scene {
             .enumerate()
             .map(|(i, raw)| parse_table::<RobotTable>(raw, &format!("robots[{i}]"), text))
             .collect::<Result<Vec<_>, _>>()?;
+        let seeds = seeds(&file, &robot_tables)?;
         let (region, occupancy) = match (&file.workspace.boundary, &file.workspace.occupancy_map) {
             (Some(boundary), None) => {
                 let outer = shape(boundary, "workspace.boundary")?;
@@ -187,11 +189,13 @@ impl Scene {
                     .enumerate()
                     .map(|(i, raw)| shape(raw, &format!("obstacles[{i}]")))
                     .collect::<Result<Vec<_>, _>>()?;
-                let region = match robot_radius {
-                    None => Region::new(outer, obstacles).map_err(SceneProblem::Geometry)?,
-                    Some(r) => grown_region(outer, obstacles, r)?,
-                };
-                (region, None)
+                match robot_radius {
+                    None => (
+                        Region::new(outer, obstacles).map_err(SceneProblem::Geometry)?,
+                        None,
+                    ),
+                    Some(r) => grown_region(outer, obstacles, r, &seeds)?,
+                }
             }
             (None, Some(map)) => {
                 if !file.obstacles.is_empty() {
@@ -200,16 +204,6 @@ impl Scene {
                                   draw them into the map image"
                             .to_string(),
                     });
-                }
-                let mut seeds = Vec::new();
-                if let Some(c) = file.workspace.center {
-                    seeds.push(("workspace.center".to_string(), c));
-                }
-                if let Some(nav) = &file.navigation {
-                    seeds.push(("navigation.goal".to_string(), nav.goal));
-                }
-                for (i, robot) in robot_tables.iter().enumerate() {
-                    seeds.push((format!("robots[{i}].start"), robot.start));
                 }
                 let (region, grid) = grid_region(
                     &base.join(map),
@@ -286,23 +280,26 @@ impl Scene {
     }
 }
 
-/// The region of a robot of radius `r`: obstacles grown and the outer boundary shrunk by r.
-fn grown_region(outer: Shape, obstacles: Vec<Shape>, r: f64) -> Result<Region, SceneProblem> {
-    let grow = |shape: &Shape, field: String, distance: f64| -> Result<Shape, SceneProblem> {
-        offset(shape, shape.kind(), distance)
-            .map(Shape::from)
-            .map_err(|error| SceneProblem::Shape { field, error })
-    };
-    let outer = grow(&outer, "workspace.boundary".to_string(), -r)?;
-    let obstacles = obstacles
-        .iter()
-        .enumerate()
-        .map(|(i, o)| grow(o, format!("obstacles[{i}]"), r))
-        .collect::<Result<Vec<_>, _>>()?;
-    Region::new(outer, obstacles).map_err(|error| SceneProblem::Grown {
-        robot_radius: r,
-        error,
-    })
+/// The named points the free space must hold: the map centre, the goal and the starts.
+fn seeds(file: &SceneFile, robots: &[RobotTable]) -> Result<Vec<(String, C64)>, SceneProblem> {
+    let mut named: Vec<(String, [f64; 2])> = Vec::new();
+    if let Some(c) = file.workspace.center {
+        named.push(("workspace.center".to_string(), c));
+    }
+    if let Some(nav) = &file.navigation {
+        named.push(("navigation.goal".to_string(), nav.goal));
+    }
+    for (i, robot) in robots.iter().enumerate() {
+        named.push((format!("robots[{i}].start"), robot.start));
+    }
+    named
+        .into_iter()
+        .map(|(name, [x, y])| {
+            finite(&format!("{name}[0]"), x)?;
+            finite(&format!("{name}[1]"), y)?;
+            Ok((name, C64::new(x, y)))
+        })
+        .collect()
 }
 
 fn to_robot(
