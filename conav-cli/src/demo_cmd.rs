@@ -283,6 +283,13 @@ fn section_grid(report: &mut String, scene: &Scene, outcome: &Outcome<'_>) {
     let (Some(grid), Some(r)) = (&scene.occupancy, scene.robot_radius) else {
         return;
     };
+    writeln!(
+        report,
+        "(\"min clearance\" above is the robot centre's distance to the workspace boundaries, \
+         which are the obstacles grown by the robot radius; the table below measures the robot \
+         centre against the map's occupied cells themselves.)\n"
+    )
+    .unwrap();
     let space = &grid.free_space;
     let g = space.field.grid();
     writeln!(
