@@ -23,8 +23,11 @@ fn map(size: usize, blocked: &[(usize, usize)]) -> OccupancyGrid {
     OccupancyGrid::new(size, size, 0.1, C64::new(0.0, 0.0), 0.0, cells)
 }
 
-/// The cases of the property, generated deterministically.
-fn case() -> impl Strategy<Value = (usize, Vec<(usize, usize)>, (f64, f64), f64)> {
+/// One case: map size, blocked cells, the seed, the robot radius.
+type Case = (usize, Vec<(usize, usize)>, (f64, f64), f64);
+
+/// The cases of the property.
+fn case() -> impl Strategy<Value = Case> {
     (
         12usize..40,
         proptest::collection::vec((0usize..40, 0usize..40), 0..60),
