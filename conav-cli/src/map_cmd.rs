@@ -65,6 +65,9 @@ pub fn run(args: &MapArgs) -> Result<()> {
                 v["checked_eval_ns"] = json!(timing.checked_eval_ns);
                 v["query_ns"] = json!(timing.query_ns);
                 v["inverse_ns"] = json!(timing.inverse_ns);
+                if let Some(grid) = grid_json(&scene) {
+                    v["occupancy"] = grid;
+                }
                 println!("{v}");
             } else {
                 print_summary(&scene, map.report());
@@ -176,6 +179,23 @@ fn finite_or_null(x: f64) -> Value {
     if x.is_finite() { json!(x) } else { Value::Null }
 }
 
+/// For scenes traced on a grid (occupancy maps, merged grown obstacles): the grid, the
+/// smoothing and the clearance the boundaries keep from every blocked cell.
+fn grid_json(scene: &Scene) -> Option<Value> {
+    let grid = scene.occupancy.as_ref()?;
+    let g = grid.free_space.field.grid();
+    Some(json!({
+        "width": g.width(),
+        "height": g.height(),
+        "resolution": g.resolution(),
+        "specks_removed": grid.free_space.specks.specks.len(),
+        "traced_at": grid.free_space.clearance,
+        "smoothing": grid.smoothing,
+        "clearance_kept": grid.clearance,
+        "robot_radius": scene.robot_radius.unwrap_or(0.0),
+    }))
+}
+
 fn print_summary(scene: &Scene, r: &KoebeReport) {
     println!(
         "map built in {:.3} s: {} sweeps, final change {:.3e} ({:?})",
@@ -192,6 +212,20 @@ fn print_summary(scene: &Scene, r: &KoebeReport) {
     );
     let change_list: Vec<String> = r.history.iter().map(|c| format!("{c:.2e}")).collect();
     println!("change per sweep: {}", change_list.join(", "));
+    if let Some(grid) = &scene.occupancy {
+        let g = grid.free_space.field.grid();
+        println!(
+            "grid {}×{} cells of {}: free space traced at {:.3} from the blocked cells, smoothed \
+             with σ = {:.3}; the boundaries keep ≥ {:.4} from every blocked cell (robot radius {})",
+            g.width(),
+            g.height(),
+            g.resolution(),
+            grid.free_space.clearance,
+            grid.smoothing,
+            grid.clearance,
+            scene.robot_radius.unwrap_or(0.0)
+        );
+    }
     println!("nodes: outer {}", r.nodes[0]);
     for (i, d) in r.circles.iter().enumerate() {
         println!(

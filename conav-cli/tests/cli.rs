@@ -404,3 +404,17 @@ fn demo_writes_the_papers_figures_and_report() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn map_json_reports_how_a_grid_map_became_the_workspace() {
+    let out = conav(&["map", "scenes/office/office.toml", "--json"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    assert_eq!(v["converged"], true);
+    let grid = &v["occupancy"];
+    assert_eq!(grid["width"], 220);
+    assert_eq!(grid["specks_removed"], 4);
+    let kept = grid["clearance_kept"].as_f64().unwrap();
+    assert!(kept >= 0.15, "boundaries keep only {kept}");
+    assert!(v["circularity"].as_f64().unwrap() < 1e-12);
+}
