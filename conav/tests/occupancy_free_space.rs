@@ -3,8 +3,8 @@
 //! rotation invariance, speck removal, hole dropping, and every error with its message.
 
 use conav::C64;
+use conav::geometry::ring::{contains, signed_area};
 use conav::occupancy::paint::Canvas;
-use conav::occupancy::polygon::{contains, signed_area};
 use conav::occupancy::{
     Cell, CellIndex, DistanceField, FreeSpace, FreeSpaceParams, OccupancyError, OccupancyGrid,
     free_space,

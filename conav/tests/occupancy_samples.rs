@@ -3,7 +3,7 @@
 //! robot of radius 0.15 m (plus a 0.05 m margin) has the expected holes and connectivity.
 
 use conav::C64;
-use conav::occupancy::polygon::contains;
+use conav::geometry::ring::contains;
 use conav::occupancy::samples::{self, OFFICE_GOAL, OFFICE_INSIDE_C, OFFICE_STARTS};
 use conav::occupancy::{
     Cell, CellIndex, DEFAULT_MIN_SPECK_CELLS, FreeSpace, FreeSpaceParams, OccupancyError,

@@ -8,19 +8,12 @@
 //! (its signed area has the opposite sign), so the loop with the curve's orientation is kept;
 //! when both have it (a pinch), the larger one. The result is simple.
 
-use super::polyline::{cross, segments_intersection};
+use super::polyline::segments_intersection;
+use super::ring::signed_area;
 use crate::C64;
 
 /// Most loops removed before giving up (a curve this tangled is not an offset of a boundary).
 pub const MAX_LOOPS: usize = 10_000;
-
-/// Twice the signed area of the closed polygon `p`.
-fn doubled_area(p: &[C64]) -> f64 {
-    let origin = p[0];
-    (1..p.len().saturating_sub(1))
-        .map(|i| cross(p[i] - origin, p[i + 1] - origin))
-        .sum()
-}
 
 /// The first crossing of two non-adjacent segments of the closed polyline: (i, j, X) with
 /// i < j, segments [p_i, p_{i+1}] and [p_j, p_{j+1}] (indices mod n).
@@ -62,7 +55,7 @@ pub fn remove_loops(points: &[C64], counter_clockwise: bool) -> Option<Vec<C64>>
             return None;
         }
         let Some((i, j, x)) = first_crossing(&p) else {
-            return (sign * doubled_area(&p) > 0.0).then_some(p);
+            return (sign * signed_area(&p) > 0.0).then_some(p);
         };
         // Loop A: X, p_{i+1}, …, p_j. Loop B: X, p_{j+1}, …, p_i (wrapping).
         let a: Vec<C64> = std::iter::once(x)
@@ -72,7 +65,7 @@ pub fn remove_loops(points: &[C64], counter_clockwise: bool) -> Option<Vec<C64>>
             .chain(p[j + 1..].iter().copied())
             .chain(p[..=i].iter().copied())
             .collect();
-        let (area_a, area_b) = (sign * doubled_area(&a), sign * doubled_area(&b));
+        let (area_a, area_b) = (sign * signed_area(&a), sign * signed_area(&b));
         p = match (area_a > 0.0, area_b > 0.0) {
             (true, false) => a,
             (false, true) => b,

@@ -15,6 +15,7 @@
 //! * [`shape`] — [`Shape`], the enum over all shapes.
 //! * [`mod@orientation`] — signed area, [`Orientation`], and [`Oriented`] (a curve, maybe reversed).
 //! * [`bounding_box`] — axis-aligned boxes.
+//! * [`ring`] — closed polylines: signed area, containment, orientation.
 //! * [`region`] — [`Region`]: a validated, oriented workspace.
 //! * [`locate`] — point location and distances in a region.
 //! * [`interior`] — points deep inside obstacles and a default workspace centre.
@@ -41,6 +42,7 @@ pub mod polar;
 pub mod polygon;
 mod polyline;
 pub mod region;
+pub mod ring;
 pub mod shape;
 pub mod smooth;
 mod validate;

@@ -9,6 +9,8 @@
 //! point moves by more than σ√(2/π) ≈ 0.9r; convex corners are cut inwards, reflex ones filled.
 
 use super::error::{ShapeError, check_point, check_positive};
+use super::polyline::cross;
+use super::ring::signed_area;
 use super::smooth::SmoothCurve;
 use crate::C64;
 
@@ -43,10 +45,7 @@ pub fn rounded_polygon(vertices: &[C64], corner_radius: f64) -> Result<SmoothCur
             });
         }
     }
-    let area = 0.5
-        * (0..m)
-            .map(|i| cross(vertices[i], vertices[(i + 1) % m]))
-            .sum::<f64>();
+    let area = signed_area(vertices);
     let perimeter: f64 = (0..m)
         .map(|i| (vertices[(i + 1) % m] - vertices[i]).norm())
         .sum();
@@ -98,10 +97,6 @@ fn check_simple(vertices: &[C64]) -> Result<(), ShapeError> {
         }
     }
     Ok(())
-}
-
-fn cross(a: C64, b: C64) -> f64 {
-    a.re * b.im - a.im * b.re
 }
 
 /// A point common to the closed segments [a, b] and [c, d], if any.

@@ -37,11 +37,12 @@
 //! straight axis-aligned wall the contour runs at clearance + (1/√2 − 1/2)·res.
 
 use super::distance::DistanceField;
-use super::polygon::{bounding_box, contains, orient, signed_area};
 use super::specks::{DEFAULT_MIN_SPECK_CELLS, SpeckRemoval, remove_specks};
 use super::{CellIndex, OccupancyError, OccupancyGrid};
 use crate::C64;
 use crate::field::{Closure, ScalarGrid, contour_lines};
+use crate::geometry::BoundingBox;
+use crate::geometry::ring::{contains, orient, signed_area};
 use std::collections::VecDeque;
 use std::f64::consts::{FRAC_1_SQRT_2, SQRT_2};
 
@@ -369,7 +370,7 @@ impl Padded {
 
 /// Whether a hole (in grid coordinates) contains the centre of a blocked cell.
 fn holds_blocked_cell(grid: &OccupancyGrid, hole: &[C64]) -> bool {
-    let (lo, hi) = bounding_box(hole);
+    let BoundingBox { min: lo, max: hi } = BoundingBox::of_points(hole.iter());
     let rows = (lo.im.floor().max(0.0) as usize)..=(hi.im.ceil() as usize).min(grid.height() - 1);
     let cols = (lo.re.floor().max(0.0) as usize)..=(hi.re.ceil() as usize).min(grid.width() - 1);
     rows.into_iter().any(|r| {

@@ -6,7 +6,6 @@
 //! * [`specks`] — removal of tiny blocked blobs (sensor noise).
 //! * [`distance`] — the exact Euclidean distance transform, the conservative clearance field
 //!   and exact point-to-blocked-cells distances ([`DistanceField`]).
-//! * [`polygon`] — signed area, containment and orientation of closed polylines.
 //! * [`free_space`](mod@free_space) — the connected free region around seed points at a
 //!   clearance, as an outer polygon and holes ([`FreeSpace`]).
 //! * [`workspace`] — [`grid_workspace`]: the free space as smooth boundaries that keep the
@@ -25,7 +24,6 @@ pub mod error;
 pub mod free_space;
 pub mod grid;
 pub mod paint;
-pub mod polygon;
 pub mod raster;
 pub mod samples;
 pub mod specks;

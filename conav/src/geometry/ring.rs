@@ -1,19 +1,21 @@
-//! Closed polylines (polygons, first point not repeated): signed area, point containment,
-//! orientation.
+//! Rings — closed polylines (first point not repeated): signed area, point containment,
+//! orientation; used for traced contours, trimmed offsets and polygon checks.
 //!
-//! The area is the shoelace sum ½ Σ (x_k y_{k+1} − x_{k+1} y_k), positive for a
-//! counter-clockwise polygon. Containment is the even–odd crossing rule along a horizontal
+//! The area is the shoelace sum ½ Σ (x_k y_{k+1} − x_{k+1} y_k) about the first point (so it
+//! does not cancel for rings far from the origin), positive for a counter-clockwise ring. Containment is the even–odd crossing rule along a horizontal
 //! ray, with the half-open convention (an edge counts if one end is strictly above the point
 //! and the other is not) so vertices on the ray are counted once.
 
 use crate::C64;
 
-/// The signed area: positive when `points` run counter-clockwise.
+/// The signed area: positive when `points` run counter-clockwise (0 for fewer than 3 points).
 pub fn signed_area(points: &[C64]) -> f64 {
-    let n = points.len();
-    (0..n)
+    let Some(&origin) = points.first() else {
+        return 0.0;
+    };
+    (1..points.len().saturating_sub(1))
         .map(|k| {
-            let (a, b) = (points[k], points[(k + 1) % n]);
+            let (a, b) = (points[k] - origin, points[k + 1] - origin);
             a.re * b.im - b.re * a.im
         })
         .sum::<f64>()
@@ -44,20 +46,6 @@ pub fn orient(points: &mut [C64], counter_clockwise: bool) {
     }
 }
 
-/// The lower-left and upper-right corners of the bounding box.
-///
-/// # Panics
-/// If `points` is empty.
-pub fn bounding_box(points: &[C64]) -> (C64, C64) {
-    assert!(!points.is_empty(), "the bounding box of no points");
-    points.iter().fold((points[0], points[0]), |(lo, hi), p| {
-        (
-            C64::new(lo.re.min(p.re), lo.im.min(p.im)),
-            C64::new(hi.re.max(p.re), hi.im.max(p.im)),
-        )
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -77,6 +65,5 @@ mod tests {
         assert!(!contains(&sq, C64::new(1.5, 0.5)));
         // A ray through a vertex counts one crossing.
         assert!(contains(&sq, C64::new(0.5, 0.0 + 1e-9)));
-        assert_eq!(bounding_box(&sq), (C64::new(0.0, 0.0), C64::new(1.0, 1.0)));
     }
 }
