@@ -12,6 +12,7 @@
 //! * [`mod@offset`] — curves moved along their normal (robot radius); too-tight bends trimmed
 //!   (`loops`, private: loop removal from closed polylines) and rounded on the safe side.
 //!   (`loops`, private: loop removal from closed polylines) and rounded on the safe side.
+//! * [`sampling`] — curve length and certified lower bounds of distances from dense samples.
 //! * [`shape`] — [`Shape`], the enum over all shapes.
 //! * [`mod@orientation`] — signed area, [`Orientation`], and [`Oriented`] (a curve, maybe reversed).
 //! * [`bounding_box`] — axis-aligned boxes.
@@ -43,6 +44,7 @@ pub mod polygon;
 mod polyline;
 pub mod region;
 pub mod ring;
+pub mod sampling;
 pub mod shape;
 pub mod smooth;
 mod validate;

@@ -24,6 +24,7 @@ use super::Curve;
 use super::error::ShapeError;
 use super::orientation::{Orientation, orientation};
 use super::polyline::{Polyline, Samples};
+use super::sampling::lipschitz_min;
 use super::smooth::SmoothCurve;
 use crate::C64;
 use std::f64::consts::TAU;
@@ -96,13 +97,7 @@ fn trimmed_offset(curve: &dyn Curve, kind: &'static str, distance: f64) -> Optio
         // The clearance at dense samples, less half a step (between samples) and the original
         // polyline's own sag.
         let m = (8 * smooth.max_frequency()).max(TRIM_SAMPLES);
-        let (mut clearance, mut step) = (f64::INFINITY, 0.0f64);
-        for j in 0..m {
-            let (p, d) = smooth.point_and_deriv(TAU * j as f64 / m as f64);
-            clearance = clearance.min(original.distance(p));
-            step = step.max(d.norm() * TAU / m as f64);
-        }
-        let clearance = clearance - 0.5 * step - original.max_sag();
+        let clearance = lipschitz_min(&smooth, m, |p| original.distance(p)) - original.max_sag();
         if clearance >= required {
             return Some(smooth);
         }

@@ -12,6 +12,7 @@
 use super::{Cell, OccupancyGrid};
 use crate::C64;
 use crate::geometry::Region;
+use crate::geometry::sampling::length;
 use std::f64::consts::TAU;
 
 /// Samples per boundary polyline: at most a quarter cell apart, at least this many.
@@ -28,10 +29,8 @@ pub fn rasterize(region: &Region, resolution: f64) -> OccupancyGrid {
         .roles()
         .map(|role| {
             let curve = region.boundary(role);
-            let coarse: f64 = (0..256)
-                .map(|j| curve.deriv(TAU * j as f64 / 256.0).norm() * TAU / 256.0)
-                .sum();
-            let n = ((4.0 * coarse / resolution).ceil() as usize).max(MIN_POLYLINE_POINTS);
+            let n =
+                ((4.0 * length(curve, 256) / resolution).ceil() as usize).max(MIN_POLYLINE_POINTS);
             (0..n)
                 .map(|j| (curve.point(TAU * j as f64 / n as f64) - origin) / resolution)
                 .collect()

@@ -24,7 +24,7 @@ use super::free_space::{FreeSpace, FreeSpaceParams, free_space};
 use super::{OccupancyError, OccupancyGrid};
 use crate::C64;
 use crate::geometry::SmoothCurve;
-use std::f64::consts::TAU;
+use crate::geometry::sampling::{length, lipschitz_min};
 
 /// Default smoothing width, in cells: wide enough to round the level set's cell-scale kinks,
 /// narrow enough to keep passages (every σ costs about 3.4·perimeter/σ boundary nodes).
@@ -124,23 +124,6 @@ pub fn grid_workspace(
 
 /// A lower bound on the distance from `curve` to the blocked cells (step 3 of the module doc).
 fn kept_clearance(curve: &SmoothCurve, space: &FreeSpace, res: f64) -> f64 {
-    let coarse = 256;
-    let length: f64 = (0..coarse)
-        .map(|j| {
-            curve
-                .point_and_deriv(TAU * j as f64 / coarse as f64)
-                .1
-                .norm()
-                * TAU
-                / coarse as f64
-        })
-        .sum();
-    let m = ((4.0 * length / res).ceil() as usize).max(8 * curve.max_frequency());
-    let (mut nearest, mut step) = (f64::INFINITY, 0.0f64);
-    for j in 0..m {
-        let (p, d) = curve.point_and_deriv(TAU * j as f64 / m as f64);
-        nearest = nearest.min(space.field.distance_to_blocked(p));
-        step = step.max(d.norm() * TAU / m as f64);
-    }
-    nearest - 0.5 * step
+    let m = ((4.0 * length(curve, 256) / res).ceil() as usize).max(8 * curve.max_frequency());
+    lipschitz_min(curve, m, |p| space.field.distance_to_blocked(p))
 }
