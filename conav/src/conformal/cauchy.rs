@@ -20,7 +20,7 @@
 //! max_j |w_j|/|η_j − z|, the inverse distance to the nearest node in units of its local
 //! spacing |w_j| = |η′_j|·h_b.
 
-use super::far_field::{FarField, Side};
+use super::far_field::{FarField, Side, Sums};
 use crate::C64;
 
 /// Nodes per block: one AVX-512 register, two AVX2 registers, four SSE2 registers.
@@ -80,14 +80,6 @@ pub struct Part<'a> {
     pub derivs: &'a [C64],
     /// Where a far-field series of this boundary converges (`None`: always the direct sum).
     pub side: Option<Side>,
-}
-
-/// The three sums at one point: Σ w c, Σ wF c, Σ wF′ c, and max_j |w_j|²|c_j|².
-struct Sums {
-    den: C64,
-    f: C64,
-    d: C64,
-    close2: f64,
 }
 
 /// F, F′ and the location indicators at one point (see the module documentation).
@@ -314,30 +306,16 @@ impl Group {
 #[inline(always)]
 fn all_sums(groups: &[Group], z: C64) -> Sums {
     let mut acc = Accumulators::default();
-    let mut far = Sums {
-        den: C64::new(0.0, 0.0),
-        f: C64::new(0.0, 0.0),
-        d: C64::new(0.0, 0.0),
-        close2: 0.0,
-    };
+    let mut far = Sums::default();
     for g in groups {
         match g.far.as_ref().and_then(|f| f.sums(z, g.blocks.len())) {
-            Some(s) => {
-                far.den += s.den;
-                far.f += s.f;
-                far.d += s.d;
-                far.close2 = far.close2.max(s.close2);
-            }
+            Some(s) => far.add(&s),
             None => accumulate(&mut acc, &g.blocks, z),
         }
     }
-    let direct = acc.total();
-    Sums {
-        den: direct.den + far.den,
-        f: direct.f + far.f,
-        d: direct.d + far.d,
-        close2: direct.close2.max(far.close2),
-    }
+    let mut total = acc.total();
+    total.add(&far);
+    total
 }
 
 /// Per-lane partial sums of the direct loop.

@@ -63,13 +63,26 @@ struct CoefficientBlock {
     im: [[f64; LANES]; 3],
 }
 
-/// The three sums and the closeness bound at a point.
-pub struct FarSums {
+/// The three sums of a Cauchy sum at a point — Σ w c, Σ wF c, Σ wF′ c — and its closeness
+/// max_j |w_j|²/|η_j − z|² (for a series, an upper bound of it): the same for a boundary's
+/// series, a direct sum and the total ([`super::cauchy`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Sums {
     pub den: C64,
     pub f: C64,
     pub d: C64,
-    /// An upper bound for max_j |w_j|²/|η_j − z|².
     pub close2: f64,
+}
+
+impl Sums {
+    /// Adds `other`'s sums and takes the larger closeness.
+    #[inline(always)]
+    pub fn add(&mut self, other: &Sums) {
+        self.den += other.den;
+        self.f += other.f;
+        self.d += other.d;
+        self.close2 = self.close2.max(other.close2);
+    }
 }
 
 impl FarField {
@@ -186,7 +199,7 @@ impl FarField {
     /// The three sums at z, or `None` when z is too near the nodes for the series or the
     /// series would cost more than the direct sum over `direct_blocks` blocks of eight nodes.
     #[inline(always)]
-    pub fn sums(&self, z: C64, direct_blocks: usize) -> Option<FarSums> {
+    pub fn sums(&self, z: C64, direct_blocks: usize) -> Option<Sums> {
         let offset = z - self.center;
         let d2 = offset.norm_sqr();
         let r2 = self.radius * self.radius;
@@ -213,7 +226,7 @@ impl FarField {
             Side::Interior => (C64::new(1.0 / self.radius, 0.0), self.radius - distance),
         };
         let close = self.max_weight / gap;
-        Some(FarSums {
+        Some(Sums {
             den: acc[0] * scale,
             f: acc[1] * scale,
             d: acc[2] * scale,
