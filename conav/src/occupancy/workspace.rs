@@ -23,8 +23,8 @@
 use super::free_space::{FreeSpace, FreeSpaceParams, free_space};
 use super::{OccupancyError, OccupancyGrid};
 use crate::C64;
-use crate::geometry::SmoothCurve;
 use crate::geometry::sampling::{length, lipschitz_min};
+use crate::geometry::{GeometryError, Region, Shape, SmoothCurve};
 
 /// Default smoothing width, in cells: wide enough to round the level set's cell-scale kinks,
 /// narrow enough to keep passages (every σ costs about 3.4·perimeter/σ boundary nodes).
@@ -57,6 +57,14 @@ pub struct GridWorkspace {
     pub free_space: FreeSpace,
     /// Traces made.
     pub attempts: usize,
+}
+
+impl GridWorkspace {
+    /// The validated region bounded by these curves, each named `kind` in messages.
+    pub fn region(&self, kind: &'static str) -> Result<Region, GeometryError> {
+        let shape = |c: &SmoothCurve| Shape::from(c.clone().with_kind(kind));
+        Region::new(shape(&self.outer), self.holes.iter().map(shape).collect())
+    }
 }
 
 /// The free space of `grid` around `seeds` for a robot of radius `robot_radius` (0 for a

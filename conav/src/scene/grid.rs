@@ -6,7 +6,7 @@
 use super::error::SceneProblem;
 use super::spec::WorkspaceTable;
 use crate::C64;
-use crate::geometry::{Region, Shape};
+use crate::geometry::Region;
 use crate::occupancy::{FreeSpaceParams, GridParams, GridWorkspace, grid_workspace};
 use std::path::Path;
 
@@ -36,8 +36,8 @@ pub(crate) fn grid_region(
         error,
     };
     let space = grid_workspace(&grid, robot_radius, seeds, &params).map_err(describe)?;
-    let outer = Shape::from(space.outer.clone());
-    let holes = space.holes.iter().cloned().map(Shape::from).collect();
-    let region = Region::new(outer, holes).map_err(SceneProblem::Geometry)?;
+    let region = space
+        .region("occupancy contour")
+        .map_err(SceneProblem::Geometry)?;
     Ok((region, space))
 }

@@ -68,12 +68,6 @@ pub(crate) fn grown_region(
         grown: Box::new(error),
         merge: Box::new(merge),
     })?;
-    let outer = Shape::from(space.outer.clone().with_kind("merged"));
-    let holes = space
-        .holes
-        .iter()
-        .map(|h| Shape::from(h.clone().with_kind("merged")))
-        .collect();
-    let region = Region::new(outer, holes).map_err(SceneProblem::Geometry)?;
+    let region = space.region("merged").map_err(SceneProblem::Geometry)?;
     Ok((region, Some(Box::new(space))))
 }
