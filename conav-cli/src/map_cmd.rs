@@ -65,12 +65,14 @@ pub fn run(args: &MapArgs) -> Result<()> {
                 v["checked_eval_ns"] = json!(timing.checked_eval_ns);
                 v["query_ns"] = json!(timing.query_ns);
                 v["inverse_ns"] = json!(timing.inverse_ns);
+                v["compact"] = compact_json(&map);
                 if let Some(grid) = grid_json(&scene) {
                     v["occupancy"] = grid;
                 }
                 println!("{v}");
             } else {
                 print_summary(&scene, map.report());
+                print_compact(&map);
                 println!(
                     "on this machine: (T, T′) {:.0} ns, with the inside check {:.0} ns, control query {:.0} ns, inverse {:.0} ns (medians)",
                     timing.eval_ns, timing.checked_eval_ns, timing.query_ns, timing.inverse_ns
@@ -88,6 +90,53 @@ pub fn run(args: &MapArgs) -> Result<()> {
             Err(KoebeError::NoConvergence { report, tolerance }.into())
         }
         Err(e) => Err(e.into()),
+    }
+}
+
+/// What the fast evaluator holds: kept nodes, its agreement with the composition, and the
+/// quadtrees over the workspace and the sphere world.
+fn compact_json(map: &ConformalMap) -> Value {
+    let report = map.compact_report();
+    let compact = map.composed().compact();
+    let cells = |c: Option<&conav::conformal::cells::Cells>| {
+        c.map(|c| {
+            json!({
+                "leaves": c.leaf_count(),
+                "max_direct_nodes": c.max_near_nodes(),
+                "bytes": c.bytes(),
+            })
+        })
+    };
+    let (forward, inverse) = compact.cells();
+    json!({
+        "nodes": report.kept_nodes(),
+        "built_nodes": report.built_nodes(),
+        "agreement": report.agreement.as_ref().map(|a| json!({"value": a.value(), "deriv": a.deriv(), "points": a.points()})),
+        "cells": cells(forward),
+        "inverse_cells": cells(inverse),
+    })
+}
+
+fn print_compact(map: &ConformalMap) {
+    let report = map.compact_report();
+    let (forward, inverse) = map.composed().compact().cells();
+    let agreement = report.agreement.as_ref().map_or(String::new(), |a| {
+        format!(", within {:.1e} of the composition", a.value())
+    });
+    println!(
+        "fast evaluator: {} of {} nodes{agreement}",
+        report.kept_nodes(),
+        report.built_nodes()
+    );
+    for (what, cells) in [("workspace", forward), ("sphere world", inverse)] {
+        if let Some(c) = cells {
+            println!(
+                "  quadtree over the {what}: {} cells, ≤ {} nodes summed directly per point, the rest by one series; {:.1} MB",
+                c.leaf_count(),
+                c.max_near_nodes(),
+                c.bytes() as f64 / 1e6
+            );
+        }
     }
 }
 

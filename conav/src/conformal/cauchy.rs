@@ -10,8 +10,8 @@
 //! The products w_j F_j and w_j F′_j are formed once. Nodes are stored in blocks of [`LANES`]
 //! (structure of arrays inside a block), each lane with its own accumulators, and the lanes
 //! are added in a fixed order at the end. The summation order is therefore fixed by the data,
-//! not by the instruction set: the AVX2 and AVX-512 paths (chosen at run time on x86-64) and the portable
-//! path give bit-identical results, and no operation is fused (Rust never contracts a·b + c).
+//! not by the instruction set: the AVX2 and AVX-512 paths (chosen at run time on x86-64) and
+//! the portable path give bit-identical results, and no operation is fused (Rust never contracts a·b + c).
 //! The last block is padded with far-away nodes of weight zero, which add exact zeros.
 //!
 //! The same pass yields two location indicators for free: the denominator divided by 2πi (the
@@ -19,8 +19,13 @@
 //! both to ~e^{−2π d} at d local node spacings from the boundary) and the closeness
 //! max_j |w_j|/|η_j − z|, the inverse distance to the nearest node in units of its local
 //! spacing |w_j| = |η′_j|·h_b.
+//!
+//! With [`CauchySum::with_cells`], a point sums only the nodes near it and takes the rest from
+//! its cell's series ([`super::cells`]); the near nodes carry the quadrature error that the
+//! quotient cancels, so the accuracy up to the boundary is the direct sum's, and the series
+//! adds an error below its rounding (a closeness bound for the far nodes comes with it).
 
-use super::far_field::{FarField, Side, Sums};
+use super::cells::Cells;
 use crate::C64;
 
 /// Nodes per block: one AVX-512 register, two AVX2 registers, four SSE2 registers.
@@ -29,24 +34,62 @@ pub const LANES: usize = 8;
 /// Coordinate of the padding nodes: far from any workspace, and its square is finite.
 const PAD: f64 = 1e100;
 
+/// Eight nodes with their weights w_j, the products w_j F_j and w_j F′_j, and |w_j|² (zero for
+/// padding nodes).
 #[derive(Clone, Copy, Debug, Default)]
 #[repr(C, align(64))]
-struct Block {
-    x: [f64; LANES],
-    y: [f64; LANES],
-    wr: [f64; LANES],
-    wi: [f64; LANES],
-    fr: [f64; LANES],
-    fi: [f64; LANES],
-    dr: [f64; LANES],
-    di: [f64; LANES],
+pub struct Block {
+    pub x: [f64; LANES],
+    pub y: [f64; LANES],
+    pub wr: [f64; LANES],
+    pub wi: [f64; LANES],
+    pub fr: [f64; LANES],
+    pub fi: [f64; LANES],
+    pub dr: [f64; LANES],
+    pub di: [f64; LANES],
     /// |w_j|², for the closeness.
-    ww: [f64; LANES],
+    pub ww: [f64; LANES],
+}
+
+/// The nodes, weights, values and derivatives as blocks, the last one padded with far-away
+/// nodes of weight zero.
+pub fn pack(nodes: &[C64], weights: &[C64], values: &[C64], derivs: &[C64]) -> Vec<Block> {
+    let n = nodes.len();
+    assert!(
+        weights.len() == n && values.len() == n && derivs.len() == n,
+        "lengths: nodes {n}, weights {}, values {}, derivs {}",
+        weights.len(),
+        values.len(),
+        derivs.len()
+    );
+    let mut blocks = vec![
+        Block {
+            x: [PAD; LANES],
+            y: [PAD; LANES],
+            ..Block::default()
+        };
+        n.div_ceil(LANES)
+    ];
+    for j in 0..n {
+        let (b, l) = (&mut blocks[j / LANES], j % LANES);
+        let w = weights[j];
+        let (f, d) = (w * values[j], w * derivs[j]);
+        b.x[l] = nodes[j].re;
+        b.y[l] = nodes[j].im;
+        b.wr[l] = w.re;
+        b.wi[l] = w.im;
+        b.fr[l] = f.re;
+        b.fi[l] = f.im;
+        b.dr[l] = d.re;
+        b.di[l] = d.im;
+        b.ww[l] = w.norm_sqr();
+    }
+    blocks
 }
 
 /// Which loop the running CPU gets.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Kernel {
+pub(super) enum Kernel {
     Portable,
     #[cfg(target_arch = "x86_64")]
     Avx2,
@@ -58,17 +101,14 @@ enum Kernel {
 /// F(η_j) and derivatives F′(η_j) (see the module documentation).
 #[derive(Clone, Debug)]
 pub struct CauchySum {
-    groups: Vec<Group>,
-    len: usize,
-    kernel: Kernel,
-}
-
-/// The nodes of one boundary: blocks for the direct sum, and maybe a series for far points.
-#[derive(Clone, Debug)]
-struct Group {
+    /// Every boundary's nodes, each boundary padded to whole blocks.
     blocks: Vec<Block>,
-    len: usize,
-    far: Option<FarField>,
+    /// Per boundary: its block range and number of nodes.
+    groups: Vec<(usize, usize)>,
+    lens: Vec<usize>,
+    /// The quadtree of [`CauchySum::grouped`]; `None`: every point sums every node.
+    cells: Option<Cells>,
+    kernel: Kernel,
 }
 
 /// One boundary's data for [`CauchySum::grouped`].
@@ -78,8 +118,28 @@ pub struct Part<'a> {
     pub weights: &'a [C64],
     pub values: &'a [C64],
     pub derivs: &'a [C64],
-    /// Where a far-field series of this boundary converges (`None`: always the direct sum).
-    pub side: Option<Side>,
+}
+
+/// The three sums of a Cauchy sum at a point — Σ w c, Σ wF c, Σ wF′ c — and its closeness
+/// max_j |w_j|²/|η_j − z|² (for a series, an upper bound of it): the same for a direct sum,
+/// a cell's series and their total.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Sums {
+    pub den: C64,
+    pub f: C64,
+    pub d: C64,
+    pub close2: f64,
+}
+
+impl Sums {
+    /// Adds `other`'s sums and takes the larger closeness.
+    #[inline(always)]
+    pub fn add(&mut self, other: &Sums) {
+        self.den += other.den;
+        self.f += other.f;
+        self.d += other.d;
+        self.close2 = self.close2.max(other.close2);
+    }
 }
 
 /// F, F′ and the location indicators at one point (see the module documentation).
@@ -117,35 +177,56 @@ impl CauchyValue {
 
 impl CauchySum {
     /// From `nodes` η_j, `weights` (trapezoidal, η′(s_j)·2π/n_b), `values` F(η_j) and
-    /// `derivs` F′(η_j), all of one length; always summed directly.
+    /// `derivs` F′(η_j), all of one length; every point sums every node.
     pub fn new(nodes: &[C64], weights: &[C64], values: &[C64], derivs: &[C64]) -> Self {
-        Self::grouped(&[Part {
-            nodes,
-            weights,
-            values,
-            derivs,
-            side: None,
-        }])
-    }
-
-    /// One group per boundary; boundaries with a [`Side`] use their far-field series at points
-    /// far enough from them ([`super::far_field`]), the direct sum elsewhere.
-    pub fn grouped(parts: &[Part<'_>]) -> Self {
-        let groups: Vec<Group> = parts.iter().map(Group::new).collect();
+        let blocks = pack(nodes, weights, values, derivs);
         CauchySum {
-            len: groups.iter().map(|g| g.len).sum(),
-            groups,
+            groups: vec![(0, blocks.len())],
+            lens: vec![nodes.len()],
+            blocks,
+            cells: None,
             kernel: detect(),
         }
     }
 
+    /// One group of nodes per boundary (see [`CauchySum::with_cells`]).
+    pub fn grouped(parts: &[Part<'_>]) -> Self {
+        let mut blocks = Vec::new();
+        let mut groups = Vec::with_capacity(parts.len());
+        for part in parts {
+            let first = blocks.len();
+            blocks.extend(pack(part.nodes, part.weights, part.values, part.derivs));
+            groups.push((first, blocks.len()));
+        }
+        let lens: Vec<usize> = parts.iter().map(|p| p.nodes.len()).collect();
+        CauchySum {
+            cells: None,
+            blocks,
+            groups,
+            lens,
+            kernel: detect(),
+        }
+    }
+
+    /// The same sum with the quadtree of [`super::cells`]: a point then sums the nodes near it
+    /// directly and the others by one series (the same values to rounding).
+    pub fn with_cells(mut self) -> Self {
+        self.cells = Cells::new(&self.blocks, &self.groups, &self.lens);
+        self
+    }
+
     /// Number of nodes (without padding).
     pub fn len(&self) -> usize {
-        self.len
+        self.lens.iter().sum()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.len == 0
+        self.len() == 0
+    }
+
+    /// The quadtree, if the sum has one.
+    pub fn cells(&self) -> Option<&Cells> {
+        self.cells.as_ref()
     }
 
     /// (F(z), F′(z)) for z in the closed domain. At a node (where 1/(η_j − z) overflows) the
@@ -182,26 +263,37 @@ impl CauchySum {
         }
     }
 
+    /// The three sums at z by the tree (if any) and by summing every node directly.
+    #[cfg(test)]
+    pub(super) fn sums_both(&self, z: C64) -> (Sums, Sums) {
+        let mut acc = Accumulators::default();
+        accumulate(&mut acc, &self.blocks, z);
+        (sums_at(self, z), acc.total())
+    }
+
     /// The nodes η_j, in order.
     pub fn nodes(&self) -> impl Iterator<Item = C64> + '_ {
-        self.groups.iter().flat_map(|g| {
-            g.blocks
-                .iter()
-                .flat_map(|b| (0..LANES).map(move |l| C64::new(b.x[l], b.y[l])))
-                .take(g.len)
-        })
+        self.groups
+            .iter()
+            .zip(&self.lens)
+            .flat_map(|(&(a, b), &len)| {
+                self.blocks[a..b]
+                    .iter()
+                    .flat_map(|b| (0..LANES).map(move |l| C64::new(b.x[l], b.y[l])))
+                    .take(len)
+            })
     }
 
     #[inline]
     fn sums(&self, z: C64) -> Sums {
         match self.kernel {
-            Kernel::Portable => all_sums(&self.groups, z),
+            Kernel::Portable => sums_at(self, z),
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `Kernel::Avx2` is only chosen after `is_x86_feature_detected!("avx2")`.
-            Kernel::Avx2 => unsafe { sums_avx2(&self.groups, z) },
+            Kernel::Avx2 => unsafe { sums_avx2(self, z) },
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `Kernel::Avx512` is only chosen after `is_x86_feature_detected!("avx512f")`.
-            Kernel::Avx512 => unsafe { sums_avx512(&self.groups, z) },
+            Kernel::Avx512 => unsafe { sums_avx512(self, z) },
         }
     }
 
@@ -211,18 +303,16 @@ impl CauchySum {
             let nan = C64::new(f64::NAN, f64::NAN);
             return (nan, nan);
         }
-        let mut best = (f64::INFINITY, 0, 0, 0);
-        for (gi, g) in self.groups.iter().enumerate() {
-            for (bi, b) in g.blocks.iter().enumerate() {
-                for l in 0..LANES {
-                    let d = (b.x[l] - z.re).hypot(b.y[l] - z.im);
-                    if d < best.0 && bi * LANES + l < g.len {
-                        best = (d, gi, bi, l);
-                    }
+        let mut best = (f64::INFINITY, 0, 0);
+        for (bi, b) in self.blocks.iter().enumerate() {
+            for l in (0..LANES).filter(|&l| b.ww[l] > 0.0) {
+                let d = (b.x[l] - z.re).hypot(b.y[l] - z.im);
+                if d < best.0 {
+                    best = (d, bi, l);
                 }
             }
         }
-        let (b, l) = (&self.groups[best.1].blocks[best.2], best.3);
+        let (b, l) = (&self.blocks[best.1], best.2);
         let w = C64::new(b.wr[l], b.wi[l]);
         (
             C64::new(b.fr[l], b.fi[l]) / w,
@@ -231,7 +321,8 @@ impl CauchySum {
     }
 }
 
-fn detect() -> Kernel {
+/// The widest instruction set of the running CPU that the loops are compiled for.
+pub(super) fn detect() -> Kernel {
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx512f") {
@@ -246,76 +337,40 @@ fn detect() -> Kernel {
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-unsafe fn sums_avx2(groups: &[Group], z: C64) -> Sums {
-    all_sums(groups, z)
+unsafe fn sums_avx2(sum: &CauchySum, z: C64) -> Sums {
+    sums_at(sum, z)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-unsafe fn sums_avx512(groups: &[Group], z: C64) -> Sums {
-    all_sums(groups, z)
+unsafe fn sums_avx512(sum: &CauchySum, z: C64) -> Sums {
+    sums_at(sum, z)
 }
 
-impl Group {
-    fn new(part: &Part<'_>) -> Self {
-        let n = part.nodes.len();
-        assert!(
-            part.weights.len() == n && part.values.len() == n && part.derivs.len() == n,
-            "lengths: nodes {n}, weights {}, values {}, derivs {}",
-            part.weights.len(),
-            part.values.len(),
-            part.derivs.len()
-        );
-        let mut blocks = vec![
-            Block {
-                x: [PAD; LANES],
-                y: [PAD; LANES],
-                ..Block::default()
-            };
-            n.div_ceil(LANES)
-        ];
-        let f: Vec<C64> = (0..n).map(|j| part.weights[j] * part.values[j]).collect();
-        let d: Vec<C64> = (0..n).map(|j| part.weights[j] * part.derivs[j]).collect();
-        for j in 0..n {
-            let (b, l) = (&mut blocks[j / LANES], j % LANES);
-            let w = part.weights[j];
-            b.x[l] = part.nodes[j].re;
-            b.y[l] = part.nodes[j].im;
-            b.wr[l] = w.re;
-            b.wi[l] = w.im;
-            b.fr[l] = f[j].re;
-            b.fi[l] = f[j].im;
-            b.dr[l] = d[j].re;
-            b.di[l] = d[j].im;
-            b.ww[l] = w.norm_sqr();
-        }
-        let far = part
-            .side
-            .and_then(|side| FarField::new(side, part.nodes, [part.weights, &f, &d]));
-        Group {
-            blocks,
-            len: n,
-            far,
-        }
-    }
-}
-
-/// The sums over every group: by its series where that converges and is cheaper than the
-/// group's direct sum, else directly. The direct groups share one set of lane accumulators
-/// (reduced once at the end: a reduction per group cost more than a small group's sum).
+/// The sums at z: in z's cell, the near blocks directly and the rest by the cell's series;
+/// every block directly where there is no cell (no tree, outside its root square, or beyond a
+/// series' reach).
 #[inline(always)]
-fn all_sums(groups: &[Group], z: C64) -> Sums {
+fn sums_at(sum: &CauchySum, z: C64) -> Sums {
     let mut acc = Accumulators::default();
-    let mut far = Sums::default();
-    for g in groups {
-        match g.far.as_ref().and_then(|f| f.sums(z, g.blocks.len())) {
-            Some(s) => far.add(&s),
-            None => accumulate(&mut acc, &g.blocks, z),
+    if let Some(cells) = &sum.cells
+        && let Some(leaf) = cells.leaf(z)
+    {
+        let far = match &leaf.local {
+            Some(local) => local.sums(z),
+            None => Some(Sums::default()),
+        };
+        if let Some(far) = far {
+            for (first, last) in cells.near(leaf) {
+                accumulate(&mut acc, &sum.blocks[first..last], z);
+            }
+            let mut total = acc.total();
+            total.add(&far);
+            return total;
         }
     }
-    let mut total = acc.total();
-    total.add(&far);
-    total
+    accumulate(&mut acc, &sum.blocks, z);
+    acc.total()
 }
 
 /// Per-lane partial sums of the direct loop.
@@ -376,7 +431,22 @@ mod tests {
         let weights: Vec<C64> = (0..n).map(|j| node(j + 7) * 0.03).collect();
         let values: Vec<C64> = (0..n).map(|j| node(3 * j) * 0.5).collect();
         let derivs: Vec<C64> = (0..n).map(|j| node(5 * j + 1)).collect();
-        let mut sum = CauchySum::new(&nodes, &weights, &values, &derivs);
+        let plain = CauchySum::new(&nodes, &weights, &values, &derivs);
+        let (inner, outer) = nodes.split_at(40);
+        let part = |r: std::ops::Range<usize>, nodes| Part {
+            nodes,
+            weights: &weights[r.clone()],
+            values: &values[r.clone()],
+            derivs: &derivs[r],
+        };
+        let tree = CauchySum::grouped(&[part(40..n, outer), part(0..40, inner)]).with_cells();
+        assert!(tree.cells().is_some_and(|c| c.leaf_count() > 1));
+        for sum in [plain, tree] {
+            kernels_agree(sum);
+        }
+    }
+
+    fn kernels_agree(mut sum: CauchySum) {
         let mut kernels = vec![Kernel::Portable];
         #[cfg(target_arch = "x86_64")]
         {
@@ -387,11 +457,9 @@ mod tests {
                 kernels.push(Kernel::Avx512);
             }
         }
-        for z in [
-            C64::new(0.1, 0.2),
-            C64::new(-0.7, 0.4),
-            C64::new(0.99, 0.01),
-        ] {
+        let grid =
+            (0..49).map(|k| C64::new(-0.9 + 0.3 * (k % 7) as f64, -0.9 + 0.3 * (k / 7) as f64));
+        for z in [C64::new(0.99, 0.01)].into_iter().chain(grid) {
             let answers: Vec<CauchyValue> = kernels
                 .iter()
                 .map(|&kernel| {

@@ -21,9 +21,12 @@
 //! below a relative tail, or no larger than the build's own top-quarter level (its noise
 //! floor). [`super::ConformalMap`] checks the result against the composition and falls back to
 //! every node if it disagrees.
+//!
+//! Both sums carry the quadtree of [`super::cells`]: a point sums the few dozen nodes near
+//! it and every other node through one series, the same values to rounding.
 
 use super::cauchy::{CauchySum, CauchyValue, Part};
-use super::far_field::Side;
+use super::cells::Cells;
 use super::spectral::Spectral;
 use crate::C64;
 use crate::transform::BoundaryRole;
@@ -117,8 +120,21 @@ pub struct CompactMap {
 
 impl CompactMap {
     /// Keeps every `strides[b]`-th node of boundary b (1: all; each stride must divide the
-    /// boundary's node count).
+    /// boundary's node count), with the quadtrees of [`super::cells`] over the workspace and
+    /// the sphere world (built in a few tens of milliseconds; evaluation then costs the nodes
+    /// near the point and one series).
     pub fn new(data: BoundaryData<'_>, strides: &[usize]) -> Self {
+        let plain = Self::without_cells(data, strides);
+        CompactMap {
+            strides: plain.strides,
+            forward: plain.forward.with_cells(),
+            inverse: plain.inverse.with_cells(),
+        }
+    }
+
+    /// [`CompactMap::new`] without the quadtrees: every evaluation sums every kept node (for
+    /// an evaluator that is about to be replaced, as the build's own before resampling).
+    pub fn without_cells(data: BoundaryData<'_>, strides: &[usize]) -> Self {
         data.check();
         assert_eq!(
             strides.len(),
@@ -148,34 +164,22 @@ impl CompactMap {
             }
             columns.push(c);
         }
-        // The outer boundary (first) surrounds the points, obstacles do not.
-        let side = |b: usize| {
-            Some(if b == 0 {
-                Side::Interior
-            } else {
-                Side::Exterior
-            })
-        };
         let forward: Vec<Part<'_>> = columns
             .iter()
-            .enumerate()
-            .map(|(b, c)| Part {
+            .map(|c| Part {
                 nodes: &c[0],
                 weights: &c[1],
                 values: &c[2],
                 derivs: &c[3],
-                side: side(b),
             })
             .collect();
         let inverse: Vec<Part<'_>> = columns
             .iter()
-            .enumerate()
-            .map(|(b, c)| Part {
+            .map(|c| Part {
                 nodes: &c[2],
                 weights: &c[4],
                 values: &c[0],
                 derivs: &c[5],
-                side: side(b),
             })
             .collect();
         CompactMap {
@@ -212,6 +216,12 @@ impl CompactMap {
     #[inline]
     pub fn guess_inverse(&self, w: C64) -> (C64, C64) {
         self.inverse.eval(w)
+    }
+
+    /// The quadtrees of the forward sum (over the workspace) and of the inverse guess (over
+    /// the sphere world); `None` for an evaluator built [`CompactMap::without_cells`].
+    pub fn cells(&self) -> (Option<&Cells>, Option<&Cells>) {
+        (self.forward.cells(), self.inverse.cells())
     }
 
     /// Kept every `strides()[b]`-th node of boundary b.

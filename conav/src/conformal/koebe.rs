@@ -171,9 +171,11 @@ pub enum Progress<'a> {
 /// simply connected maps of the iteration and the final rotation R (sweeps·(M+1) barycentric
 /// sums), and [`ComposedMap::eval`], one barycentric Cauchy sum over all original boundary
 /// nodes with T's final boundary values and the chain-rule boundary values of T′ — the Cauchy
-/// formula of the multiply connected domain, accurate to rounding up to the boundaries and
-/// (M+1)·n operations per point ([`CompactMap`]; [`ComposedMap::resample`] may keep a subgrid
-/// of the nodes). Neither checks where the point is.
+/// formula of the multiply connected domain, accurate to rounding up to the boundaries
+/// ([`CompactMap`]). Straight from [`ComposedMap::compute`] it sums all (M+1)·n nodes;
+/// [`ComposedMap::resample`] keeps a subgrid of them and builds the quadtrees with which a
+/// point pays for the nodes near it and one series for the rest. Neither checks where the
+/// point is.
 ///
 /// A map loaded from a file ([`ComposedMap::from_boundary_data`]) has only the compact
 /// evaluator: [`ComposedMap::has_composition`] is false and `eval_composed` panics.

@@ -5,7 +5,8 @@
 //! * [`simply`] — interior and exterior maps of one Jordan curve.
 //! * [`nodes`] — how many nodes each boundary gets.
 //! * [`cauchy`] — the barycentric formula laid out for SIMD (the hot loop of every evaluation).
-//! * [`far_field`] — one boundary's part of a Cauchy sum as a series, for points far from it.
+//! * [`cells`] — a quadtree over a Cauchy sum's nodes: near panels directly, the rest by a series.
+//! * [`local`] — the far nodes' part of a Cauchy sum as a series about a cell's centre.
 //! * [`compact`] — T, T′ and a guess of T⁻¹ from the final boundary data (resampled).
 //! * [`koebe`] — the Koebe-type iteration: parameters, report, errors, the driver and `ComposedMap`.
 //! * `sweep` (private) — one build at fixed node counts: carried state, sweeps, probe, circle fits.
@@ -17,11 +18,12 @@
 
 pub mod agreement;
 pub mod cauchy;
+pub mod cells;
 pub mod compact;
-pub mod far_field;
 pub mod fingerprint;
 pub mod inverse;
 pub mod koebe;
+pub mod local;
 pub mod map;
 pub mod neumann;
 pub mod nodes;

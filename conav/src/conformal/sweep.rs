@@ -238,8 +238,9 @@ pub(super) fn iterate(
         build_seconds: 0.0,
     };
     // Every node; the trapezoidal weights h_b·η′ with h_b = 2π/n_b are formed by CompactMap
-    // (boundaries with different node counts must be weighted by their own spacing).
-    let compact = CompactMap::new(
+    // (boundaries with different node counts must be weighted by their own spacing). No
+    // quadtrees yet: ConformalMap resamples this evaluator, which builds them.
+    let compact = CompactMap::without_cells(
         BoundaryData {
             nodes: &z0,
             tangents: &tangents,
