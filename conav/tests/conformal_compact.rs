@@ -152,6 +152,17 @@ fn compact_agrees_with_the_composition_everywhere() {
         for band in &dense.bands {
             assert!(band.points > 0, "{label}: empty band {:?}", band.band);
         }
+        // What was checked is the quadtree evaluator (near nodes directly, the rest by series).
+        let (forward, inverse) = map.composed().compact().cells();
+        for cells in [forward, inverse] {
+            let cells = cells.expect("a built map's compact sums have quadtrees");
+            assert!(
+                cells.leaf_count() > 16,
+                "{label}: {} cells",
+                cells.leaf_count()
+            );
+            assert!(cells.max_near_nodes() <= 64, "{label}");
+        }
         assert!(
             own.value() < 1e-12,
             "{label}: own check T {:.2e}",
