@@ -2,12 +2,13 @@
 //! every node) against the reference composition, the checked evaluation, the inverse map, and
 //! batches of 10⁶ points, on exact domains with 4 and 12 obstacles (images of circle domains
 //! under w + a w², Fourier boundaries), and on the shipped scenes paper-fig2 and
-//! twelve-ellipses (with the control query).
+//! twelve-ellipses and the office grid map (with the control query and the cost of building the
+//! compact evaluator's quadtrees).
 
 use std::hint::black_box;
 
 use conav::C64;
-use conav::conformal::{ConformalMap, KoebeParams, Resampling};
+use conav::conformal::{CompactMap, ConformalMap, KoebeParams, Resampling};
 use conav::transform::Transformation;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 
@@ -105,7 +106,7 @@ fn shipped(c: &mut Criterion) {
     use conav::control::Kinematic;
     use conav::navigation::PulledBack;
     use conav::scene::Scene;
-    for name in ["paper-fig2", "twelve-ellipses"] {
+    for name in ["paper-fig2", "twelve-ellipses", "office/office"] {
         let path = format!("{}/../scenes/{name}.toml", env!("CARGO_MANIFEST_DIR"));
         let scene = Scene::load(&path).expect("shipped scene");
         let map = ConformalMap::compute(
@@ -134,6 +135,7 @@ fn shipped(c: &mut Criterion) {
             map.compact_report().kept_nodes(),
             map.compact_report().built_nodes()
         );
+        let name = name.rsplit('/').next().unwrap_or(name);
         let mut group = c.benchmark_group(format!("shipped_{name}"));
         let composed = map.composed();
         let mut f = cycling(&zs, |z| composed.eval(z));
@@ -146,6 +148,19 @@ fn shipped(c: &mut Criterion) {
         group.bench_function("control_query", |b| b.iter(&mut f));
         let mut f = cycling(&ws, |w| map.eval_inverse(w));
         group.bench_function("inverse", |b| b.iter(&mut f));
+        // What the quadtrees cost to build (both sums), against the sums alone.
+        let strides = composed.compact().strides().to_vec();
+        group.bench_function("compact_build", |b| {
+            b.iter(|| black_box(CompactMap::new(composed.boundary_data(), &strides)))
+        });
+        group.bench_function("compact_build_without_cells", |b| {
+            b.iter(|| {
+                black_box(CompactMap::without_cells(
+                    composed.boundary_data(),
+                    &strides,
+                ))
+            })
+        });
         group.finish();
         let mut group = c.benchmark_group(format!("shipped_{name}_batch_1e6"));
         group.sample_size(10);

@@ -128,9 +128,22 @@ impl Item {
                 expansion: expansion.map(Arc::new),
             }
         } else {
+            // The far nodes' closeness, bounded over the whole cell: each far node is more than
+            // 3 half-diagonals from the centre, so more than 2 from any point of the cell.
+            let mut is_near = vec![false; panels.len()];
+            for &p in &near {
+                is_near[p] = true;
+            }
+            let close2 = panels
+                .iter()
+                .zip(is_near)
+                .filter(|(_, near)| !near)
+                .flat_map(|(p, _)| &blocks[p.blocks.0..p.blocks.1])
+                .map(|b| far_closeness2(b, self.center, reach))
+                .fold(0.0, f64::max);
             Done::Leaf {
                 near,
-                local: expansion.and_then(|e| e.finish(reach)),
+                local: expansion.and_then(|e| e.finish(reach, close2)),
             }
         }
     }
@@ -297,6 +310,19 @@ impl Cells {
             + std::mem::size_of_val(self.near.as_slice())
             + series
     }
+}
+
+/// max |w_j|²/(|η_j − c| − reach)² over a block's real nodes, each farther than `reach`
+/// from c: the closeness of the block at any point within `reach` of c is at most this.
+fn far_closeness2(b: &Block, c: C64, reach: f64) -> f64 {
+    let mut worst = 0.0f64;
+    for l in 0..LANES {
+        let (dx, dy) = (b.x[l] - c.re, b.y[l] - c.im);
+        let d = (dx * dx + dy * dy).sqrt() - reach;
+        // Padding nodes (weight zero) add zero.
+        worst = worst.max(b.ww[l] / (d * d));
+    }
+    worst
 }
 
 /// Squared distance from c to the nearest real node of a block range.

@@ -35,8 +35,8 @@ pub struct Local {
     /// Coefficients B̂_p of the three sums, eight powers per block; as many blocks as the
     /// farthest point the series was built for needs.
     blocks: Vec<CoefficientBlock>,
-    /// max_j |w_j| over the far nodes, for the closeness bound.
-    max_weight: f64,
+    /// max_j |w_j|²/|η_j − z|² over the far nodes and every point within the reach.
+    close2: f64,
 }
 
 /// B̂_p for p = 8b..8b+8 of the three sums, split into real and imaginary parts.
@@ -87,7 +87,8 @@ pub struct Expansion {
     center: C64,
     radius: f64,
     coefficients: Box<[[C64; MAX_TERMS]; 3]>,
-    max_weight: f64,
+    /// Whether any node was added.
+    has_nodes: bool,
 }
 
 impl Expansion {
@@ -97,7 +98,7 @@ impl Expansion {
             center,
             radius,
             coefficients: Box::new([[C64::new(0.0, 0.0); MAX_TERMS]; 3]),
-            max_weight: 0.0,
+            has_nodes: false,
         }
     }
 
@@ -114,7 +115,7 @@ impl Expansion {
     pub fn add<'a>(&mut self, blocks: impl Iterator<Item = &'a Block>) {
         let (center, radius) = (self.center, self.radius);
         let mut acc = Box::new([[[0.0f64; LANES]; 6]; MAX_TERMS]);
-        let max_weight2 = match detect() {
+        match detect() {
             Kernel::Portable => powers(center, radius, blocks, &mut acc),
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `Kernel::Avx2` is only chosen after `is_x86_feature_detected!("avx2")`.
@@ -122,14 +123,14 @@ impl Expansion {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `Kernel::Avx512` is only chosen after `is_x86_feature_detected!("avx512f")`.
             Kernel::Avx512 => unsafe { powers_avx512(center, radius, blocks, &mut acc) },
-        };
+        }
         let total = |a: &[f64; LANES]| a.iter().fold(0.0, |s, v| s + v);
         for (p, a) in acc.iter().enumerate() {
             for s in 0..3 {
                 self.coefficients[s][p] += C64::new(total(&a[2 * s]), total(&a[2 * s + 1]));
             }
         }
-        self.max_weight = self.max_weight.max(max_weight2.sqrt());
+        self.has_nodes = true;
     }
 
     /// The same sums about `center` for nodes at least `radius` from it; `radius` must be at
@@ -162,14 +163,15 @@ impl Expansion {
             center,
             radius,
             coefficients,
-            max_weight: self.max_weight,
+            has_nodes: self.has_nodes,
         }
     }
 
     /// The series for points within `reach` of the centre, with the fewest blocks of terms
-    /// that reach the tolerance there; `None` if no node was added or `reach` is too far.
-    pub fn finish(&self, reach: f64) -> Option<Local> {
-        if self.max_weight == 0.0 {
+    /// that reach the tolerance there, and `close2` ≥ max |w_j|²/|η_j − z|² over the nodes and
+    /// those points; `None` if no node was added or `reach` is too far.
+    pub fn finish(&self, reach: f64, close2: f64) -> Option<Local> {
+        if !self.has_nodes {
             return None;
         }
         let q = reach / self.radius;
@@ -185,7 +187,7 @@ impl Expansion {
             center: self.center,
             radius: self.radius,
             blocks,
-            max_weight: self.max_weight,
+            close2,
         })
     }
 }
@@ -200,7 +202,7 @@ unsafe fn powers_avx2<'a>(
     r: f64,
     blocks: impl Iterator<Item = &'a Block>,
     acc: &mut Powers,
-) -> f64 {
+) {
     powers(c, r, blocks, acc)
 }
 
@@ -211,21 +213,15 @@ unsafe fn powers_avx512<'a>(
     r: f64,
     blocks: impl Iterator<Item = &'a Block>,
     acc: &mut Powers,
-) -> f64 {
+) {
     powers(c, r, blocks, acc)
 }
 
-/// The loop of [`Expansion::add`], adding to `acc` and returning max |w_j|²: nodes in lanes,
+/// The loop of [`Expansion::add`], adding to `acc`: nodes in lanes,
 /// as in the direct sum (`acc` is a `&mut` so the compiler knows it aliases no block);
 /// `inline(always)` so each caller compiles it for its own instruction set.
 #[inline(always)]
-fn powers<'a>(
-    center: C64,
-    radius: f64,
-    blocks: impl Iterator<Item = &'a Block>,
-    acc: &mut Powers,
-) -> f64 {
-    let mut max_weight2 = [0.0f64; LANES];
+fn powers<'a>(center: C64, radius: f64, blocks: impl Iterator<Item = &'a Block>, acc: &mut Powers) {
     for b in blocks {
         let (mut rr, mut ri) = ([0.0; LANES], [0.0; LANES]);
         for l in 0..LANES {
@@ -234,7 +230,6 @@ fn powers<'a>(
             let s = radius / (dx * dx + dy * dy);
             rr[l] = dx * s;
             ri[l] = -(dy * s);
-            max_weight2[l] = max_weight2[l].max(b.ww[l]);
         }
         let (mut pr, mut pi) = (rr, ri);
         let pairs = [(&b.wr, &b.wi), (&b.fr, &b.fi), (&b.dr, &b.di)];
@@ -252,7 +247,6 @@ fn powers<'a>(
             );
         }
     }
-    max_weight2.iter().fold(0.0, |m: f64, &v| m.max(v))
 }
 
 impl Local {
@@ -309,12 +303,11 @@ impl Local {
         }
         let acc = self.series(u, blocks);
         let scale = 1.0 / self.radius;
-        let close = self.max_weight / (self.radius - (z - self.center).norm());
         Some(Sums {
             den: acc[0] * scale,
             f: acc[1] * scale,
             d: acc[2] * scale,
-            close2: close * close,
+            close2: self.close2,
         })
     }
 
@@ -360,7 +353,7 @@ mod tests {
         let reach = 0.25 * nearest;
         let mut expansion = Expansion::new(center, nearest);
         expansion.add(blocks.iter());
-        let local = expansion.finish(reach).unwrap();
+        let local = expansion.finish(reach, 0.0).unwrap();
         assert!(local.terms() < MAX_TERMS, "{} terms", local.terms());
         for k in 0..400 {
             let z = center + C64::from_polar(reach * (k as f64 / 400.0).sqrt(), 2.4 * k as f64);
@@ -377,13 +370,14 @@ mod tests {
                     "at {z}: {got} vs {exact} (scale {scale})"
                 );
             }
-            let closest = eta.iter().map(|e| (e - z).norm()).fold(f64::MAX, f64::min);
-            assert!(s.close2.sqrt() >= 0.05 / closest * (1.0 - 1e-12));
         }
         // Moved to a centre within the first disk, and still the direct sums.
         let to = center + C64::new(0.2, -0.1) * nearest;
         let radius = nearest - (to - center).norm();
-        let moved = expansion.moved(to, radius).finish(radius / 3.0).unwrap();
+        let moved = expansion
+            .moved(to, radius)
+            .finish(radius / 3.0, 0.0)
+            .unwrap();
         for k in 0..100 {
             let z = to + C64::from_polar(radius / 3.0, 0.7 * k as f64);
             let s = moved.sums(z).expect("within reach");
