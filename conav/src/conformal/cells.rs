@@ -32,7 +32,10 @@ pub const SEPARATION: f64 = 3.0;
 pub const NEAR_LIMIT: usize = 64;
 
 /// Deepest level of the tree (the root is level 0).
-pub const MAX_DEPTH: usize = 16;
+pub const MAX_DEPTH: usize = 24;
+
+/// The root square's side over the larger side of the nodes' bounding box.
+const ROOT_MARGIN: f64 = 1.01;
 
 /// A tree entry with this bit set is a leaf index; otherwise the index of the first of four
 /// children (south-west, south-east, north-west, north-east).
@@ -180,7 +183,8 @@ impl Cells {
             return None;
         }
         let center = (lo + hi) * 0.5;
-        let half = 0.5 * (hi.re - lo.re).max(hi.im - lo.im) * (1.0 + 1e-9) + f64::MIN_POSITIVE;
+        // A little larger than the nodes' box: the curve between two nodes may bulge past it.
+        let half = 0.5 * (hi.re - lo.re).max(hi.im - lo.im) * ROOT_MARGIN + f64::MIN_POSITIVE;
 
         // Level by level (the cells of a level in parallel): classify the parent's near
         // panels, move the parent's series here and add the panels that became far; split the
@@ -363,11 +367,26 @@ mod tests {
     #[test]
     fn the_tree_gives_the_direct_sum_everywhere_and_up_to_the_nodes() {
         let p = C64::new(0.5, 0.2);
-        let boundaries = [
+        check_against_direct(&[
             ellipse(C64::new(0.0, 0.0), 1.6, 1.3, 512, 1.0, p),
             ellipse(p, 0.15, 0.15, 64, -1.0, p),
             ellipse(C64::new(-0.6, -0.3), 0.3, 0.1, 128, -1.0, p),
-        ];
+        ]);
+    }
+
+    /// A long thin workspace, a tiny densely sampled obstacle next to its boundary, and a
+    /// coarse one: cells of very different sizes side by side.
+    #[test]
+    fn the_tree_gives_the_direct_sum_in_unequal_geometry() {
+        let p = C64::new(1.0, 0.0);
+        check_against_direct(&[
+            ellipse(C64::new(0.0, 0.0), 20.0, 0.2, 1024, 1.0, p),
+            ellipse(C64::new(1.0, 0.17), 1e-3, 1e-3, 256, -1.0, p),
+            ellipse(C64::new(-8.0, 0.0), 2.0, 0.05, 32, -1.0, p),
+        ]);
+    }
+
+    fn check_against_direct(boundaries: &[[Vec<C64>; 4]]) {
         let parts: Vec<Part<'_>> = boundaries
             .iter()
             .map(|[nodes, weights, values, derivs]| Part {
@@ -381,6 +400,20 @@ mod tests {
         let cells = sum.cells().expect("a tree");
         assert!(cells.leaf_count() > 16, "{} leaves", cells.leaf_count());
         assert!(cells.leaves.iter().filter(|l| l.local.is_some()).count() > 16);
+        assert!(
+            cells.max_near_nodes() <= NEAR_LIMIT,
+            "{}",
+            cells.max_near_nodes()
+        );
+        let (lo, hi) = boundaries[0][0].iter().fold(
+            (C64::new(f64::MAX, f64::MAX), C64::new(f64::MIN, f64::MIN)),
+            |(lo, hi), z| {
+                (
+                    C64::new(lo.re.min(z.re), lo.im.min(z.im)),
+                    C64::new(hi.re.max(z.re), hi.im.max(z.im)),
+                )
+            },
+        );
         let mut points: Vec<C64> = (0..2000)
             .map(|k| {
                 // Halton points in the bounding box of the outer boundary.
@@ -393,11 +426,14 @@ mod tests {
                     }
                     r
                 };
-                C64::new(3.2 * halton(k + 1, 2) - 1.6, 2.6 * halton(k + 1, 3) - 1.3)
+                lo + C64::new(
+                    (hi - lo).re * halton(k + 1, 2),
+                    (hi - lo).im * halton(k + 1, 3),
+                )
             })
             .collect();
         // Just off every boundary, between two nodes and beside one.
-        for [nodes, weights, ..] in &boundaries {
+        for [nodes, weights, ..] in boundaries {
             for j in (0..nodes.len()).step_by(7) {
                 let normal = weights[j] * C64::new(0.0, 1.0) / weights[j].norm();
                 let mid = 0.5 * (nodes[j] + nodes[(j + 1) % nodes.len()]);
@@ -411,7 +447,7 @@ mod tests {
             let (tree, direct) = sum.sums_both(z);
             // Rounding scale of each sum: Σ|a_j|/|η_j − z| (the sums themselves vanish outside).
             let mut scale = [0.0f64; 3];
-            for [nodes, weights, values, derivs] in &boundaries {
+            for [nodes, weights, values, derivs] in boundaries {
                 for j in 0..nodes.len() {
                     let c = 1.0 / (nodes[j] - z).norm();
                     let w = weights[j].norm();
@@ -438,6 +474,10 @@ mod tests {
                 "closeness at {z}"
             );
         }
-        eprintln!("tree vs direct: worst relative difference {worst:.2e}");
+        eprintln!(
+            "tree vs direct: worst relative difference {worst:.2e}; {} leaves, ≤ {} direct nodes",
+            cells.leaf_count(),
+            cells.max_near_nodes()
+        );
     }
 }
