@@ -226,7 +226,28 @@ fn section_map(
         r.nodes
     )
     .unwrap();
-    writeln!(report, "| build time | {:.3} s | — |\n", seconds).unwrap();
+    writeln!(report, "| build time | {:.3} s | — |", seconds).unwrap();
+    let compact = map.compact_report();
+    if let Some(a) = &compact.agreement {
+        writeln!(
+            report,
+            "| fast evaluator: nodes, max \\|T − composition\\| | {} of {}, {:.1e} | — |",
+            compact.kept_nodes(),
+            compact.built_nodes(),
+            a.value()
+        )
+        .unwrap();
+    }
+    match crate::map_cmd::measure(scene, map) {
+        Ok(t) => writeln!(
+            report,
+            "| (T, T′) / control query / inverse per point, this machine | {:.0} ns / {:.0} ns / {:.0} ns | — |",
+            t.eval_ns, t.query_ns, t.inverse_ns
+        )
+        .unwrap(),
+        Err(e) => writeln!(report, "| evaluation time | not measured: {e} | — |").unwrap(),
+    }
+    writeln!(report).unwrap();
     let history: Vec<String> = r.history.iter().map(|c| format!("{c:.2e}")).collect();
     writeln!(report, "Change per sweep: {}.\n", history.join(", ")).unwrap();
     writeln!(report, "Sphere world (disks in obstacle order):\n").unwrap();

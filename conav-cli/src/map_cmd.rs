@@ -145,7 +145,8 @@ pub fn load_scene(path: &Path) -> Result<Scene> {
 }
 
 /// Times evaluation and a control query on this machine (goal: the scene's, else z_c).
-fn measure(scene: &Scene, map: &ConformalMap) -> Result<Timing> {
+/// Median evaluation times of `map` on this machine, the control query at the scene's goal.
+pub fn measure(scene: &Scene, map: &ConformalMap) -> Result<Timing> {
     let goal = scene
         .navigation
         .map(|n| n.goal)
