@@ -87,6 +87,34 @@ pub fn pack(nodes: &[C64], weights: &[C64], values: &[C64], derivs: &[C64]) -> V
     blocks
 }
 
+/// Calls the `#[inline(always)]` function `$f` compiled for `$kernel`: one
+/// `#[target_feature]` copy per x86-64 instruction set, each with the same loop (the
+/// arguments are named and typed, so that the copies can be declared).
+macro_rules! dispatch {
+    ($kernel:expr, $f:ident($($arg:ident: $ty:ty = $value:expr),*) -> $ret:ty) => {{
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2")]
+        unsafe fn avx2($($arg: $ty),*) -> $ret {
+            $f($($arg),*)
+        }
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f")]
+        unsafe fn avx512($($arg: $ty),*) -> $ret {
+            $f($($arg),*)
+        }
+        match $kernel {
+            $crate::conformal::cauchy::Kernel::Portable => $f($($value),*),
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `Kernel::Avx2` is only chosen after `is_x86_feature_detected!("avx2")`.
+            $crate::conformal::cauchy::Kernel::Avx2 => unsafe { avx2($($value),*) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `Kernel::Avx512` is only chosen after `is_x86_feature_detected!("avx512f")`.
+            $crate::conformal::cauchy::Kernel::Avx512 => unsafe { avx512($($value),*) },
+        }
+    }};
+}
+pub(super) use dispatch;
+
 /// Which loop the running CPU gets.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Kernel {
@@ -286,15 +314,7 @@ impl CauchySum {
 
     #[inline]
     fn sums(&self, z: C64) -> Sums {
-        match self.kernel {
-            Kernel::Portable => sums_at(self, z),
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: `Kernel::Avx2` is only chosen after `is_x86_feature_detected!("avx2")`.
-            Kernel::Avx2 => unsafe { sums_avx2(self, z) },
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: `Kernel::Avx512` is only chosen after `is_x86_feature_detected!("avx512f")`.
-            Kernel::Avx512 => unsafe { sums_avx512(self, z) },
-        }
+        dispatch!(self.kernel, sums_at(sum: &CauchySum = self, z: C64 = z) -> Sums)
     }
 
     #[cold]
@@ -333,18 +353,6 @@ pub(super) fn detect() -> Kernel {
         }
     }
     Kernel::Portable
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn sums_avx2(sum: &CauchySum, z: C64) -> Sums {
-    sums_at(sum, z)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-unsafe fn sums_avx512(sum: &CauchySum, z: C64) -> Sums {
-    sums_at(sum, z)
 }
 
 /// The sums at z: in z's cell, the near blocks directly and the rest by the cell's series;

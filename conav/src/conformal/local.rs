@@ -13,7 +13,7 @@
 //! have q ≤ 1/3). The truncation
 //! error is then below the rounding of the direct sum itself.
 
-use super::cauchy::{Block, Kernel, LANES, Sums, detect};
+use super::cauchy::{Block, LANES, Sums, detect, dispatch};
 use crate::C64;
 
 /// Relative truncation error of the series (against the size of the far nodes' contribution).
@@ -114,16 +114,14 @@ impl Expansion {
     /// (padding nodes of weight zero add nothing).
     pub fn add<'a>(&mut self, blocks: impl Iterator<Item = &'a Block>) {
         let (center, radius) = (self.center, self.radius);
+        let blocks: Vec<&Block> = blocks.collect();
         let mut acc = Box::new([[[0.0f64; LANES]; 6]; MAX_TERMS]);
-        match detect() {
-            Kernel::Portable => powers(center, radius, blocks, &mut acc),
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: `Kernel::Avx2` is only chosen after `is_x86_feature_detected!("avx2")`.
-            Kernel::Avx2 => unsafe { powers_avx2(center, radius, blocks, &mut acc) },
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: `Kernel::Avx512` is only chosen after `is_x86_feature_detected!("avx512f")`.
-            Kernel::Avx512 => unsafe { powers_avx512(center, radius, blocks, &mut acc) },
-        }
+        dispatch!(detect(), powers(
+            center: C64 = center,
+            radius: f64 = radius,
+            blocks: &[&Block] = &blocks,
+            acc: &mut Powers = &mut acc
+        ) -> ());
         let total = |a: &[f64; LANES]| a.iter().fold(0.0, |s, v| s + v);
         for (p, a) in acc.iter().enumerate() {
             for s in 0..3 {
@@ -195,33 +193,11 @@ impl Expansion {
 /// Per power and lane, the six real parts of Σ a_j (r/(η_j − c))^{p+1}.
 type Powers = [[[f64; LANES]; 6]; MAX_TERMS];
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn powers_avx2<'a>(
-    c: C64,
-    r: f64,
-    blocks: impl Iterator<Item = &'a Block>,
-    acc: &mut Powers,
-) {
-    powers(c, r, blocks, acc)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-unsafe fn powers_avx512<'a>(
-    c: C64,
-    r: f64,
-    blocks: impl Iterator<Item = &'a Block>,
-    acc: &mut Powers,
-) {
-    powers(c, r, blocks, acc)
-}
-
 /// The loop of [`Expansion::add`], adding to `acc`: nodes in lanes,
 /// as in the direct sum (`acc` is a `&mut` so the compiler knows it aliases no block);
 /// `inline(always)` so each caller compiles it for its own instruction set.
 #[inline(always)]
-fn powers<'a>(center: C64, radius: f64, blocks: impl Iterator<Item = &'a Block>, acc: &mut Powers) {
+fn powers(center: C64, radius: f64, blocks: &[&Block], acc: &mut Powers) {
     for b in blocks {
         let (mut rr, mut ri) = ([0.0; LANES], [0.0; LANES]);
         for l in 0..LANES {
