@@ -7,7 +7,7 @@ mod regions;
 use conav::C64;
 use conav::conformal::{ConformalMap, InverseError, InverseParams, KoebeParams};
 use conav::geometry::{Region, Shape, ellipse::Ellipse, letter_c::LetterC};
-use conav::transform::{BoundaryRole, Location, Transformation};
+use conav::transform::{BoundaryRole, EvalError, Location, Transformation};
 use regions::{ExactMap, ExactRegion, grid_holes, holes};
 
 fn build(ex: &ExactRegion) -> ConformalMap {
@@ -277,4 +277,37 @@ fn batch_answers_equal_single_answers() {
         assert_eq!(*b, map.eval_inverse(*w), "batch differs at {w}");
     }
     assert!(batch.last().unwrap().is_err(), "w = 2 must be an error");
+    // Into the caller's memory: the same answers, over whatever the slots held.
+    let mut out = vec![
+        Err(InverseError::NotFinite {
+            point: C64::new(0.0, 0.0)
+        });
+        ws.len()
+    ];
+    map.eval_inverse_into(&ws, &mut out);
+    assert_eq!(out, batch);
+
+    // The forward map likewise, at the preimages and at a point outside the workspace.
+    let mut zs: Vec<C64> = batch
+        .iter()
+        .filter_map(|b| b.as_ref().ok())
+        .map(|v| v.z)
+        .collect();
+    zs.push(C64::new(1e3, 0.0));
+    let forward = map.eval_batch(&zs);
+    let mut into = vec![
+        Err(EvalError::NotFinite {
+            point: C64::new(0.0, 0.0)
+        });
+        zs.len()
+    ];
+    map.eval_into(&zs, &mut into);
+    assert_eq!(into, forward);
+    for (z, f) in zs.iter().zip(&forward) {
+        assert_eq!(*f, map.eval(*z), "forward batch differs at {z}");
+    }
+    assert!(
+        forward.last().unwrap().is_err(),
+        "z = 1000 must be an error"
+    );
 }

@@ -24,6 +24,10 @@ pub enum MapError {
     CompactMismatch { agreement: Box<Agreement> },
 }
 
+/// Points per parallel task of the batch evaluations. Why: one evaluation is ~0.3 µs, so a
+/// task of 256 points (~0.1 ms) outweighs rayon's scheduling.
+const BATCH_CHUNK: usize = 256;
+
 /// T: workspace → sphere world, with T(z_c) = 0 and T′(z_c) > 0.
 #[derive(Clone, Debug)]
 pub struct ConformalMap {
@@ -131,9 +135,26 @@ impl ConformalMap {
     pub fn eval_inverse_batch(&self, ws: &[C64]) -> Vec<Result<InverseValue, InverseError>> {
         use rayon::prelude::*;
         ws.par_iter()
-            .with_min_len(256)
+            .with_min_len(BATCH_CHUNK)
             .map(|&w| self.eval_inverse(w))
             .collect()
+    }
+
+    /// [`ConformalMap::eval_inverse_batch`] into the caller's memory. Panics if the lengths
+    /// differ.
+    pub fn eval_inverse_into(&self, ws: &[C64], out: &mut [Result<InverseValue, InverseError>]) {
+        use rayon::prelude::*;
+        assert_eq!(
+            ws.len(),
+            out.len(),
+            "points {} but answers {}",
+            ws.len(),
+            out.len()
+        );
+        out.par_iter_mut()
+            .zip(ws.par_iter())
+            .with_min_len(BATCH_CHUNK)
+            .for_each(|(o, &w)| *o = self.eval_inverse(w));
     }
 
     pub fn report(&self) -> &KoebeReport {
@@ -159,9 +180,26 @@ impl ConformalMap {
     pub fn eval_batch(&self, zs: &[C64]) -> Vec<Result<MapValue, EvalError>> {
         use rayon::prelude::*;
         zs.par_iter()
-            .with_min_len(256)
+            .with_min_len(BATCH_CHUNK)
             .map(|&z| self.eval(z))
             .collect()
+    }
+
+    /// [`ConformalMap::eval_batch`] into the caller's memory (for grids evaluated again and
+    /// again). Panics if the lengths differ.
+    pub fn eval_into(&self, zs: &[C64], out: &mut [Result<MapValue, EvalError>]) {
+        use rayon::prelude::*;
+        assert_eq!(
+            zs.len(),
+            out.len(),
+            "points {} but answers {}",
+            zs.len(),
+            out.len()
+        );
+        out.par_iter_mut()
+            .zip(zs.par_iter())
+            .with_min_len(BATCH_CHUNK)
+            .for_each(|(o, &z)| *o = self.eval(z));
     }
 
     /// (T(z), T′(z)) without checking that z is in the workspace: for callers that already
