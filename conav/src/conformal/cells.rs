@@ -11,13 +11,17 @@
 //!
 //! A panel that is far from a cell is far from its children too: it is at least 3ρ from the
 //! parent's centre, so at least 3ρ − ρ/2 = 5ρ′ from a child's (ρ′ = ρ/2). Only the parent's
-//! near panels are classified again.
+//! near panels are classified again. The tree is built level by level (a level's cells in
+//! parallel): a cell's series is its parent's moved to the cell's centre, plus the panels that
+//! were near the parent but are far from the cell — so no cell sums every far node. With the
+//! series comes a bound of the far nodes' closeness over the whole cell (exact per node), so
+//! that the inside certificate of [`super::cauchy::CauchyValue`] still holds.
+
+use std::sync::Arc;
 
 use rayon::prelude::*;
 
 use super::cauchy::{Block, LANES};
-use std::sync::Arc;
-
 use super::local::{Expansion, Local};
 use crate::C64;
 
