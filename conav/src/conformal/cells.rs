@@ -1,7 +1,7 @@
 //! [`Cells`]: a quadtree over the nodes of a Cauchy sum, so that a point pays for the few
 //! nodes near it and one series for all the others.
 //!
-//! The nodes of every boundary are cut into panels of [`PANEL_BLOCKS`] blocks (32 consecutive
+//! The nodes of every boundary are cut into panels of [`PANEL_BLOCKS`] blocks (16 consecutive
 //! nodes along the boundary). A cell with centre c and half-diagonal ρ calls a panel *near* when
 //! one of its nodes is closer to c than [`SEPARATION`]·ρ; a cell whose near panels hold more
 //! than [`NEAR_LIMIT`] nodes is split into four, down to [`MAX_DEPTH`]. In a leaf, the near
@@ -25,8 +25,11 @@ use super::cauchy::{Block, LANES};
 use super::local::{Expansion, Local};
 use crate::C64;
 
-/// Blocks of eight nodes per panel.
-pub const PANEL_BLOCKS: usize = 4;
+/// Blocks of eight nodes per panel. Why 2 (16 nodes) with [`NEAR_LIMIT`] 64: measured on the
+/// twelve-ellipses and office scenes against 32-node panels (about 10 % faster evaluation and
+/// 20 % faster build) and against limits of 32 (5× the build for 15 % faster evaluation) and
+/// 128 (25 % slower evaluation).
+pub const PANEL_BLOCKS: usize = 2;
 
 /// A panel is far from a cell when all its nodes are at least this many half-diagonals from
 /// the cell's centre (the series ratio is then at most its inverse).
