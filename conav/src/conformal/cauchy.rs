@@ -11,8 +11,8 @@
 //! (structure of arrays inside a block), each lane with its own accumulators, and the lanes
 //! are added in a fixed order at the end. The summation order is therefore fixed by the data,
 //! not by the instruction set: the AVX2 and AVX-512 paths (chosen at run time on x86-64) and
-//! the portable path give bit-identical results, and no operation is fused (Rust never contracts a·b + c).
-//! The last block is padded with far-away nodes of weight zero, which add exact zeros.
+//! the portable path give bit-identical results, and no operation is fused (Rust never
+//! contracts a·b + c). The last block is padded with far-away nodes of weight zero, which add exact zeros.
 //!
 //! The same pass yields two location indicators for free: the denominator divided by 2πi (the
 //! trapezoidal winding number of the boundary around z: ≈ 1 inside the domain, ≈ 0 outside,
@@ -131,12 +131,20 @@ pub(super) enum Kernel {
 pub struct CauchySum {
     /// Every boundary's nodes, each boundary padded to whole blocks.
     blocks: Vec<Block>,
-    /// Per boundary: its block range and number of nodes.
-    groups: Vec<(usize, usize)>,
-    lens: Vec<usize>,
-    /// The quadtree of [`CauchySum::grouped`]; `None`: every point sums every node.
+    /// Where each boundary's nodes are.
+    groups: Vec<Group>,
+    /// The quadtree of [`CauchySum::with_cells`]; `None`: every point sums every node.
     cells: Option<Cells>,
     kernel: Kernel,
+}
+
+/// One boundary's nodes in [`CauchySum`]'s blocks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Group {
+    /// Its blocks: `blocks[first..last]`.
+    pub blocks: (usize, usize),
+    /// Its nodes (the last block may be padded).
+    pub nodes: usize,
 }
 
 /// One boundary's data for [`CauchySum::grouped`].
@@ -207,14 +215,12 @@ impl CauchySum {
     /// From `nodes` η_j, `weights` (trapezoidal, η′(s_j)·2π/n_b), `values` F(η_j) and
     /// `derivs` F′(η_j), all of one length; every point sums every node.
     pub fn new(nodes: &[C64], weights: &[C64], values: &[C64], derivs: &[C64]) -> Self {
-        let blocks = pack(nodes, weights, values, derivs);
-        CauchySum {
-            groups: vec![(0, blocks.len())],
-            lens: vec![nodes.len()],
-            blocks,
-            cells: None,
-            kernel: detect(),
-        }
+        Self::grouped(&[Part {
+            nodes,
+            weights,
+            values,
+            derivs,
+        }])
     }
 
     /// One group of nodes per boundary (see [`CauchySum::with_cells`]).
@@ -224,14 +230,15 @@ impl CauchySum {
         for part in parts {
             let first = blocks.len();
             blocks.extend(pack(part.nodes, part.weights, part.values, part.derivs));
-            groups.push((first, blocks.len()));
+            groups.push(Group {
+                blocks: (first, blocks.len()),
+                nodes: part.nodes.len(),
+            });
         }
-        let lens: Vec<usize> = parts.iter().map(|p| p.nodes.len()).collect();
         CauchySum {
             cells: None,
             blocks,
             groups,
-            lens,
             kernel: detect(),
         }
     }
@@ -239,13 +246,13 @@ impl CauchySum {
     /// The same sum with the quadtree of [`super::cells`]: a point then sums the nodes near it
     /// directly and the others by one series (the same values to rounding).
     pub fn with_cells(mut self) -> Self {
-        self.cells = Cells::new(&self.blocks, &self.groups, &self.lens);
+        self.cells = Cells::new(&self.blocks, &self.groups);
         self
     }
 
     /// Number of nodes (without padding).
     pub fn len(&self) -> usize {
-        self.lens.iter().sum()
+        self.groups.iter().map(|g| g.nodes).sum()
     }
 
     pub fn is_empty(&self) -> bool {
@@ -301,15 +308,12 @@ impl CauchySum {
 
     /// The nodes η_j, in order.
     pub fn nodes(&self) -> impl Iterator<Item = C64> + '_ {
-        self.groups
-            .iter()
-            .zip(&self.lens)
-            .flat_map(|(&(a, b), &len)| {
-                self.blocks[a..b]
-                    .iter()
-                    .flat_map(|b| (0..LANES).map(move |l| C64::new(b.x[l], b.y[l])))
-                    .take(len)
-            })
+        self.groups.iter().flat_map(|g| {
+            self.blocks[g.blocks.0..g.blocks.1]
+                .iter()
+                .flat_map(|b| (0..LANES).map(move |l| C64::new(b.x[l], b.y[l])))
+                .take(g.nodes)
+        })
     }
 
     #[inline]

@@ -21,7 +21,7 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 
-use super::cauchy::{Block, LANES};
+use super::cauchy::{Block, Group, LANES};
 use super::local::{Expansion, Local};
 use crate::C64;
 
@@ -160,11 +160,15 @@ impl Item {
 }
 
 impl Cells {
-    /// The tree over `blocks`, whose boundaries occupy the block ranges `groups` with `lens`
-    /// real nodes each. `None` when there are no nodes.
-    pub fn new(blocks: &[Block], groups: &[(usize, usize)], lens: &[usize]) -> Option<Cells> {
+    /// The tree over `blocks`, whose boundaries occupy `groups`. `None` when there are no
+    /// nodes.
+    pub fn new(blocks: &[Block], groups: &[Group]) -> Option<Cells> {
         let mut panels = Vec::new();
-        for (&(first, last), &len) in groups.iter().zip(lens) {
+        for &Group {
+            blocks: (first, last),
+            nodes: len,
+        } in groups
+        {
             let mut start = first;
             while start < last {
                 let end = (start + PANEL_BLOCKS).min(last);
