@@ -144,8 +144,8 @@ pub fn load_scene(path: &Path) -> Result<Scene> {
     Scene::load(path).map_err(anyhow::Error::from)
 }
 
-/// Times evaluation and a control query on this machine (goal: the scene's, else z_c).
-/// Median evaluation times of `map` on this machine, the control query at the scene's goal.
+/// Median evaluation times of `map` on this machine; the control query at the scene's goal,
+/// else at z_c.
 pub fn measure(scene: &Scene, map: &ConformalMap) -> Result<Timing> {
     let goal = scene
         .navigation

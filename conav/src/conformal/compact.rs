@@ -125,10 +125,14 @@ impl CompactMap {
     /// near the point and one series).
     pub fn new(data: BoundaryData<'_>, strides: &[usize]) -> Self {
         let plain = Self::without_cells(data, strides);
+        // The two trees side by side (each is built level by level, and small levels leave
+        // cores idle).
+        let (forward, inverse) =
+            rayon::join(|| plain.forward.with_cells(), || plain.inverse.with_cells());
         CompactMap {
             strides: plain.strides,
-            forward: plain.forward.with_cells(),
-            inverse: plain.inverse.with_cells(),
+            forward,
+            inverse,
         }
     }
 
