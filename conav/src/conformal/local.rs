@@ -102,10 +102,12 @@ impl Expansion {
         }
     }
 
+    /// The centre c.
     pub fn center(&self) -> C64 {
         self.center
     }
 
+    /// r: every node added is at least this far from the centre.
     pub fn radius(&self) -> f64 {
         self.radius
     }
@@ -136,7 +138,8 @@ impl Expansion {
     ///
     /// With u = (z − c)/r = σv + δ̂ (v = (z − c′)/r′, σ = r′/r, δ̂ = (c′ − c)/r), the polynomial
     /// Σ B̂_p u^p is shifted to powers of u − δ̂ by repeated synthetic division, and
-    /// B̂′_k = σ^{k+1} A_k. |δ̂| ≤ 1 − σ keeps the shift stable: Σ_p C(p, k)|δ̂|^{p−k}σ^k ≤ 1/σ.
+    /// B̂′_k = σ^{k+1} A_k. |δ̂| ≤ 1 − σ keeps the shift stable: σ^{k+1} Σ_p C(p, k)|δ̂|^{p−k}
+    /// = σ^{k+1}/(1 − |δ̂|)^{k+1} ≤ 1, so no coefficient grows beyond the bound Σ|a_j|.
     pub fn moved(&self, center: C64, radius: f64) -> Expansion {
         let sigma = radius / self.radius;
         let delta = (center - self.center) / self.radius;
