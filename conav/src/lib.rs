@@ -17,18 +17,21 @@
 //! * [`control`] — the kinematic and dynamic feedback laws.
 //! * [`sim`] — safe adaptive integration of robot trajectories.
 //! * [`scene`] — scene files (TOML) parsed into validated library types.
-//! * [`plot`] — figures (SVG and PNG).
+//! * [`plot`] — figures (SVG and PNG; feature `figures`, on by default).
 //! * [`mission`] — a scene's robots run to its goal on one map, with the checks of the result.
-//! * [`figures`] — the paper's figures (workspace, sphere world, first sweep, polar grid).
+//! * [`figures`] — the paper's figures (workspace, sphere world, first sweep, polar grid;
+//!   feature `figures`).
 
 pub mod conformal;
 pub mod control;
 pub mod field;
+#[cfg(feature = "figures")]
 pub mod figures;
 pub mod geometry;
 pub mod mission;
 pub mod navigation;
 pub mod occupancy;
+#[cfg(feature = "figures")]
 pub mod plot;
 pub mod scene;
 pub mod sim;

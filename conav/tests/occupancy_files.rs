@@ -7,7 +7,6 @@ use conav::occupancy::{Cell, CellIndex};
 use conav::scene::{
     Classification, ImageProblem, MapMode, OccupancyFileProblem, load_occupancy_map,
 };
-use image::ExtendedColorType;
 use std::path::{Path, PathBuf};
 
 /// A scratch folder removed at the end of the test.
@@ -27,9 +26,22 @@ impl Dir {
     fn yaml(&self, name: &str, text: &str) -> PathBuf {
         self.write(name, text.as_bytes())
     }
-    fn png(&self, name: &str, w: u32, h: u32, data: &[u8], color: ExtendedColorType) -> PathBuf {
+    fn png(&self, name: &str, w: u32, h: u32, data: &[u8], color: Color) -> PathBuf {
         let p = self.0.join(name);
-        image::save_buffer(&p, data, w, h, color).expect("png");
+        let file = std::io::BufWriter::new(std::fs::File::create(&p).expect("png file"));
+        let mut encoder = png::Encoder::new(file, w, h);
+        let (color, depth) = match color {
+            Color::L8 => (png::ColorType::Grayscale, png::BitDepth::Eight),
+            Color::La8 => (png::ColorType::GrayscaleAlpha, png::BitDepth::Eight),
+            Color::Rgb8 => (png::ColorType::Rgb, png::BitDepth::Eight),
+            Color::Rgba8 => (png::ColorType::Rgba, png::BitDepth::Eight),
+            Color::L16 => (png::ColorType::Grayscale, png::BitDepth::Sixteen),
+        };
+        encoder.set_color(color);
+        encoder.set_depth(depth);
+        let mut writer = encoder.write_header().expect("png header");
+        writer.write_image_data(data).expect("png data");
+        writer.finish().expect("png end");
         p
     }
 }
@@ -38,6 +50,16 @@ impl Drop for Dir {
     fn drop(&mut self) {
         let _ = std::fs::remove_dir_all(&self.0);
     }
+}
+
+/// Pixel layouts of the test PNGs.
+#[derive(Clone, Copy)]
+enum Color {
+    L8,
+    La8,
+    Rgb8,
+    Rgba8,
+    L16,
 }
 
 /// A binary PGM of `w × h` pixels, rows top first.
@@ -160,26 +182,20 @@ fn classification_of_each_mode() {
 fn png_images_of_every_8_bit_layout() {
     let d = Dir::new("png");
     let head = "resolution: 0.1\norigin: [0, 0, 0]\n";
-    d.png("gray.png", 2, 2, &[0, 255, 205, 254], ExtendedColorType::L8);
+    d.png("gray.png", 2, 2, &[0, 255, 205, 254], Color::L8);
     let y = d.yaml("gray.yaml", &format!("image: gray.png\n{head}"));
     assert_eq!(rows_top_first(&y), vec![vec![O, F], vec![U, F]]);
-    d.png(
-        "rgb.png",
-        2,
-        1,
-        &[255, 255, 0, 10, 20, 0],
-        ExtendedColorType::Rgb8,
-    );
+    d.png("rgb.png", 2, 1, &[255, 255, 0, 10, 20, 0], Color::Rgb8);
     let y = d.yaml("rgb.yaml", &format!("image: rgb.png\n{head}"));
     assert_eq!(rows_top_first(&y), vec![vec![U, O]]);
     let rgba = [255, 255, 255, 255, 255, 255, 255, 100];
-    d.png("rgba.png", 2, 1, &rgba, ExtendedColorType::Rgba8);
+    d.png("rgba.png", 2, 1, &rgba, Color::Rgba8);
     let y = d.yaml(
         "rgba.yaml",
         &format!("image: rgba.png\n{head}mode: scale\n"),
     );
     assert_eq!(rows_top_first(&y), vec![vec![F, U]]);
-    d.png("la.png", 2, 1, &[0, 255, 0, 0], ExtendedColorType::La8);
+    d.png("la.png", 2, 1, &[0, 255, 0, 0], Color::La8);
     let y = d.yaml("la.yaml", &format!("image: la.png\n{head}mode: scale\n"));
     assert_eq!(rows_top_first(&y), vec![vec![O, U]]);
     d.write("raw.pgm", &pgm(3, 1, &[0, 100, 255]));
@@ -340,7 +356,7 @@ fn every_image_error_names_the_image() {
         (
             "short.pgm",
             Some(b"P5 4 4 255\n\x00\x01"),
-            "cannot be decoded: failed to fill whole buffer".into(),
+            "cannot be decoded: PGM: the pixel data ends after 2 of 16 bytes".into(),
         ),
         ("badhead.pgm", Some(b"P5 4 x 255\n"), String::new()),
         (
@@ -386,7 +402,7 @@ fn every_image_error_names_the_image() {
         );
     }
     // 16-bit PNG too.
-    d.png("deep.png", 1, 1, &[0, 1], ExtendedColorType::L16);
+    d.png("deep.png", 1, 1, &[0, 1], Color::L16);
     match message(&yaml("deep.png")).1 {
         OccupancyFileProblem::Image {
             problem: ImageProblem::Color { color },

@@ -7,7 +7,7 @@ use conav::geometry::ring::{contains, signed_area};
 use conav::occupancy::paint::Canvas;
 use conav::occupancy::{
     Cell, CellIndex, DistanceField, FreeSpace, FreeSpaceParams, OccupancyError, OccupancyGrid,
-    free_space,
+    OpenBorder, free_space,
 };
 use std::f64::consts::{PI, SQRT_2};
 
@@ -332,22 +332,57 @@ fn every_error_names_the_seed_and_place() {
         "robots[2].start (5.5, 0.5) is not connected to navigation.goal: the free space around it \
          is separated by walls or by passages narrower than twice the clearance 0.2"
     );
-    // An open map: the free space runs off the image.
+    // An open map: the free space runs off the image. Refused when asked to…
     let mut c = Canvas::new(p(0.0, 0.0), p(3.0, 2.0), RES, Cell::Free);
     c.disk(p(1.5, 1.0), 0.3, Cell::Occupied);
     let open = c.into_grid();
-    let e = error(&open, 0.2, &seeds(&[("navigation.goal", p(0.5, 1.0))]));
+    let goal = seeds(&[("navigation.goal", p(0.5, 1.0))]);
+    let refuse = FreeSpaceParams {
+        open_border: OpenBorder::Refuse,
+        ..FreeSpaceParams::default()
+    };
+    let e = free_space(&open, 0.2, &goal, &refuse).expect_err("an open map is refused");
     let OccupancyError::OpenMap { index, .. } = e else {
         panic!("{e:?}")
     };
-    let on_border = index.row == 0 || index.col == 0 || index.row == 39 || index.col == 59;
-    assert!(on_border, "{index} is not on the border of the 60×40 map");
+    let on_border = |i: CellIndex| i.row == 0 || i.col == 0 || i.row == 39 || i.col == 59;
+    assert!(
+        on_border(index),
+        "{index} is not on the border of the 60×40 map"
+    );
     assert_eq!(
         e.to_string(),
         format!(
             "the free space around navigation.goal reaches the map border at {index}: the map \
-             must enclose it with occupied or unknown cells, or the image edge would be taken for \
-             a wall"
+             must enclose it with occupied or unknown cells (open_border = \"refuse\"), or leave \
+             out open_border to take what lies beyond the image as unknown"
         )
+    );
+    // …and by default the edge is unknown: the free space stops `clearance` short of it.
+    let space = free_space(&open, 0.2, &goal, &FreeSpaceParams::default()).expect("open map");
+    assert_eq!(
+        space.open_border,
+        Some(index),
+        "the border cell is reported"
+    );
+    let (lo, hi) = (C64::new(0.0, 0.0), C64::new(3.0, 2.0));
+    let edge_gap = space
+        .outer
+        .iter()
+        .map(|z| {
+            (z.re - lo.re)
+                .min(hi.re - z.re)
+                .min(z.im - lo.im)
+                .min(hi.im - z.im)
+        })
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        edge_gap >= space.vertex_distance - 1e-12,
+        "a vertex is {edge_gap:.4} from the image edge, less than {:.4}",
+        space.vertex_distance
+    );
+    assert!(
+        edge_gap < 0.2 + RES,
+        "the free space should run up to the edge's clearance, stops {edge_gap:.4} short"
     );
 }

@@ -77,7 +77,8 @@ pub enum ShapeError {
     TooFewVertices { shape: &'static str, count: usize },
     #[error(
         "{shape}: needs Fourier frequencies up to {needed}, more than the {max} the conformal \
-         engine resolves; the rounding (corner_radius) is too small for the size of the curve"
+         engine resolves; the rounding is too small for the size of the curve: {remedy}",
+        remedy = rounding_remedy(shape)
     )]
     TooManyFrequencies {
         shape: &'static str,
@@ -306,4 +307,16 @@ pub(crate) fn check_point(shape: &'static str, parameter: &str, z: C64) -> Resul
     check_finite(shape, &format!("{parameter}[0]"), z.re)?;
     check_finite(shape, &format!("{parameter}[1]"), z.im)?;
     Ok(z)
+}
+
+/// What to raise when a smoothed curve needs too many frequencies, by the scene kind it came
+/// from: the rounding knob that kind has.
+fn rounding_remedy(shape: &str) -> &'static str {
+    match shape {
+        "occupancy contour" => {
+            "raise workspace.smoothing (the smoothing width in map units; default 4 cells)"
+        }
+        "polygon" | "svg" => "raise corner_radius",
+        _ => "round its corners more (or offset it by a larger distance)",
+    }
 }

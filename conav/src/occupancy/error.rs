@@ -74,9 +74,30 @@ pub enum OccupancyError {
     },
     #[error(
         "the free space around {name} reaches the map border at {index}: the map must enclose \
-         it with occupied or unknown cells, or the image edge would be taken for a wall"
+         it with occupied or unknown cells (open_border = \"refuse\"), or leave out \
+         open_border to take what lies beyond the image as unknown"
     )]
     OpenMap { name: String, index: CellIndex },
+    #[error(
+        "{source}; that clearance is the robot radius {robot_radius} plus a margin of \
+         {margin:.3} so that the smoothed boundaries keep the radius from every blocked cell \
+         ({how}): give the point or the passage that much more room, or trace closer with a \
+         smaller workspace.smoothing (default 4 cells; it costs more boundary nodes)",
+        margin = .level - .robot_radius,
+        how = if *.attempts > 1 {
+            format!("half a cell, raised {} times after smoothing cut corners", .attempts - 1)
+        } else {
+            "half a cell for the grid".to_string()
+        }
+    )]
+    ForRadius {
+        robot_radius: f64,
+        /// The clearance the free space was traced at.
+        level: f64,
+        /// The trace that failed (1 = the first, at robot radius + res/2).
+        attempts: usize,
+        source: Box<OccupancyError>,
+    },
     #[error("a free-space contour cannot be smoothed into a boundary: {message}")]
     Smoothing { message: String },
     #[error(

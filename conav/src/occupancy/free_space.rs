@@ -8,8 +8,10 @@
 //! 2. Every seed must be on the map, in a free cell, at least `clearance` from the blocked
 //!    cells (exactly), and next to a cell centre with c > clearance.
 //! 3. The 4-connected component of {c > clearance} holding the first seed; the other seeds
-//!    must lie in it. The free cells 4-connected to it must not reach the image border (an
-//!    open map: the image edge is no wall).
+//!    must lie in it. If the free cells 4-connected to it reach the image border (an open
+//!    map, as SLAM makes them), [`OpenBorder`] says what that means: by default what lies
+//!    beyond the image is unknown, so blocked like every unknown cell (the robot keeps its
+//!    clearance from the image edge too), and the first such border cell is reported.
 //! 4. Marching squares on c at level `clearance`, on the image plus its blocked ring, with
 //!    every centre outside the component pushed below the level so that only the component's
 //!    boundary is traced: one outer loop (made counter-clockwise) and the holes (clockwise).
@@ -51,6 +53,17 @@ use std::f64::consts::{FRAC_1_SQRT_2, SQRT_2};
 /// two where the conservative field dips between two obstacles; they hold no obstacle.
 pub const DEFAULT_MIN_HOLE_AREA: f64 = 0.01;
 
+/// What the image border means where the free space reaches it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum OpenBorder {
+    /// Beyond the image is unknown, hence blocked: the free space ends at the image edge, and
+    /// the robot keeps its clearance from it (most SLAM maps are open at the edge).
+    #[default]
+    Unknown,
+    /// Refuse such a map ([`OccupancyError::OpenMap`]): the edge must be drawn as walls.
+    Refuse,
+}
+
 /// Options of [`free_space`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FreeSpaceParams {
@@ -59,6 +72,8 @@ pub struct FreeSpaceParams {
     pub min_speck_cells: usize,
     /// Holes of smaller area that contain no blocked cell centre are dropped.
     pub min_hole_area: f64,
+    /// Where the free space reaches the image border.
+    pub open_border: OpenBorder,
 }
 
 impl Default for FreeSpaceParams {
@@ -66,6 +81,7 @@ impl Default for FreeSpaceParams {
         FreeSpaceParams {
             min_speck_cells: DEFAULT_MIN_SPECK_CELLS,
             min_hole_area: DEFAULT_MIN_HOLE_AREA,
+            open_border: OpenBorder::default(),
         }
     }
 }
@@ -92,6 +108,9 @@ pub struct FreeSpace {
     pub dropped_holes: usize,
     /// Cell centres in the chosen component.
     pub component_cells: usize,
+    /// The first image-border cell the free space reaches (an open map whose edge was taken
+    /// as unknown, [`OpenBorder::Unknown`]); `None` for a map closed by its own cells.
+    pub open_border: Option<CellIndex>,
     /// The distance transform of the grid after speck removal: the grid the bounds refer to.
     pub field: DistanceField,
 }
@@ -138,7 +157,8 @@ pub fn free_space(
             });
         }
     }
-    if let Some(index) = padded.reaches_border(field.grid(), &in_component) {
+    let open_border = padded.reaches_border(field.grid(), &in_component);
+    if let (Some(index), OpenBorder::Refuse) = (open_border, params.open_border) {
         return Err(OccupancyError::OpenMap {
             name: seeds[0].0.clone(),
             index,
@@ -174,6 +194,7 @@ pub fn free_space(
         specks,
         dropped_holes,
         component_cells,
+        open_border,
         field,
     })
 }

@@ -31,7 +31,7 @@ pub mod workspace;
 
 pub use distance::{DistanceField, distance_to_blocked, squared_distance_transform};
 pub use error::OccupancyError;
-pub use free_space::{DEFAULT_MIN_HOLE_AREA, FreeSpace, FreeSpaceParams, free_space};
+pub use free_space::{DEFAULT_MIN_HOLE_AREA, FreeSpace, FreeSpaceParams, OpenBorder, free_space};
 pub use grid::{Cell, CellIndex, MapExtent, OccupancyGrid};
 pub use raster::rasterize;
 pub use specks::{DEFAULT_MIN_SPECK_CELLS, SpeckRemoval, remove_specks};

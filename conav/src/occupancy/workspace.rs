@@ -92,7 +92,8 @@ pub fn grid_workspace(
     let mut level = robot_radius + 0.5 * res;
     let mut kept = f64::NEG_INFINITY;
     for attempt in 1..=MAX_ATTEMPTS {
-        let space = free_space(grid, level, seeds, &params.free_space)?;
+        let space = free_space(grid, level, seeds, &params.free_space)
+            .map_err(|e| for_radius(e, robot_radius, level, attempt))?;
         let smooth = |points: &[C64]| {
             SmoothCurve::smoothed_polyline("occupancy contour", points, smoothing).map_err(
                 |error| OccupancyError::Smoothing {
@@ -128,6 +129,27 @@ pub fn grid_workspace(
         required: robot_radius,
         smoothing,
     })
+}
+
+/// A seed's or passage's error at trace level `level` restated for the robot radius the user
+/// asked for, so that the internal level is explained where it is quoted.
+fn for_radius(
+    error: OccupancyError,
+    robot_radius: f64,
+    level: f64,
+    attempts: usize,
+) -> OccupancyError {
+    match error {
+        OccupancyError::SeedTooClose { .. }
+        | OccupancyError::SeedUnresolved { .. }
+        | OccupancyError::NotConnected { .. } => OccupancyError::ForRadius {
+            robot_radius,
+            level,
+            attempts,
+            source: Box::new(error),
+        },
+        other => other,
+    }
 }
 
 /// A lower bound on the distance from `curve` to the blocked cells (step 3 of the module doc).

@@ -4,10 +4,10 @@
 //! ([`crate::occupancy::grid_workspace`]), and those become the scene's [`Region`].
 
 use super::error::SceneProblem;
-use super::spec::WorkspaceTable;
+use super::spec::{OpenBorderName, WorkspaceTable};
 use crate::C64;
 use crate::geometry::Region;
-use crate::occupancy::{FreeSpaceParams, GridParams, GridWorkspace, grid_workspace};
+use crate::occupancy::{FreeSpaceParams, GridParams, GridWorkspace, OpenBorder, grid_workspace};
 use std::path::Path;
 
 /// The region of the grid map at `map` for a robot of radius `robot_radius` (0: a point),
@@ -22,6 +22,10 @@ pub(crate) fn grid_region(
     let mut params = GridParams {
         smoothing: workspace.smoothing,
         free_space: FreeSpaceParams::default(),
+    };
+    params.free_space.open_border = match workspace.open_border {
+        None | Some(OpenBorderName::Unknown) => OpenBorder::Unknown,
+        Some(OpenBorderName::Refuse) => OpenBorder::Refuse,
     };
     if let Some(cells) = workspace.min_speck_cells {
         params.free_space.min_speck_cells =

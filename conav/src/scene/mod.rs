@@ -23,6 +23,8 @@
 //! #                             # `center` is the workspace, its contours smoothed
 //! # smoothing = 0.2             # grid maps: smoothing width (default 4 cells)
 //! # min_speck_cells = 4         # grid maps: blocked blobs of fewer cells are noise (0: keep all)
+//! # open_border = "unknown"     # grid maps whose free space runs off the image (SLAM maps):
+//! #                             # beyond the edge is unknown, so blocked (default), or "refuse"
 //! center = [0.0, 0.0]   # optional map centre z_c (default: Region::default_center)
 //! tolerance = 1e-13     # optional stopping tolerance of the map iteration
 //! nodes = 512           # optional expert override: nodes per boundary, power of two, 16..=4096
@@ -73,6 +75,7 @@ mod grown;
 pub mod model;
 pub mod occupancy_file;
 pub mod occupancy_image;
+mod pgm;
 mod shapes;
 mod spec;
 mod svg;

@@ -182,6 +182,13 @@ impl Scene {
         let seeds = seeds(&file, &robot_tables)?;
         let (region, occupancy) = match (&file.workspace.boundary, &file.workspace.occupancy_map) {
             (Some(boundary), None) => {
+                if file.workspace.open_border.is_some() {
+                    return Err(SceneProblem::Conflict {
+                        message: "workspace.open_border is for grid maps \
+                                  (workspace.occupancy_map); a boundary shape is closed"
+                            .to_string(),
+                    });
+                }
                 let outer = shape(boundary, "workspace.boundary")?;
                 let obstacles = file
                     .obstacles

@@ -17,9 +17,8 @@
 //! partial occupancies (between the thresholds) are unknown here: a 3-state grid has no
 //! "partly occupied", and both are blocked for a robot.
 
+use super::pgm;
 use crate::occupancy::Cell;
-use image::{ColorType, ImageDecoder, ImageFormat, ImageReader};
-use std::io::BufReader;
 use std::path::Path;
 
 /// The largest image side accepted, in pixels.
@@ -119,17 +118,20 @@ pub(crate) struct Pixels {
 /// Decodes a PGM or PNG file, recognised by its content, refusing oversized and non-8-bit
 /// images before decoding the pixels.
 pub(crate) fn read_pixels(path: &Path) -> Result<Pixels, ImageProblem> {
-    let file = std::fs::File::open(path).map_err(ImageProblem::Unreadable)?;
-    let reader = ImageReader::new(BufReader::new(file))
-        .with_guessed_format()
-        .map_err(ImageProblem::Unreadable)?;
-    if !matches!(reader.format(), Some(ImageFormat::Png | ImageFormat::Pnm)) {
-        return Err(ImageProblem::Format);
+    let bytes = std::fs::read(path).map_err(ImageProblem::Unreadable)?;
+    if bytes.starts_with(PNG_SIGNATURE) {
+        decode_png(&bytes)
+    } else if pgm::is_pgm(&bytes) {
+        pgm::decode(&bytes)
+    } else {
+        Err(ImageProblem::Format)
     }
-    let decoder = reader
-        .into_decoder()
-        .map_err(|e| ImageProblem::Undecodable(e.to_string()))?;
-    let (width, height) = decoder.dimensions();
+}
+
+const PNG_SIGNATURE: &[u8] = b"\x89PNG\r\n\x1a\n";
+
+/// Refuses empty and oversized images (before their pixels are decoded).
+pub(crate) fn check_size(width: u32, height: u32) -> Result<(), ImageProblem> {
     if width == 0 || height == 0 {
         return Err(ImageProblem::Empty { width, height });
     }
@@ -139,21 +141,34 @@ pub(crate) fn read_pixels(path: &Path) -> Result<Pixels, ImageProblem> {
     {
         return Err(ImageProblem::TooLarge { width, height });
     }
-    let channels = match decoder.color_type() {
-        ColorType::L8 => 1,
-        ColorType::La8 => 2,
-        ColorType::Rgb8 => 3,
-        ColorType::Rgba8 => 4,
-        other => {
+    Ok(())
+}
+
+/// A PNG with palettes, low bit depths and transparency chunks expanded to 8-bit channels.
+fn decode_png(bytes: &[u8]) -> Result<Pixels, ImageProblem> {
+    let undecodable = |e: png::DecodingError| ImageProblem::Undecodable(e.to_string());
+    // The size is checked below, before any pixel is decoded; the decoder's own 64 MiB cap
+    // would refuse RGBA maps that are within MAX_IMAGE_CELLS.
+    let limits = png::Limits { bytes: usize::MAX };
+    let mut decoder = png::Decoder::new_with_limits(std::io::Cursor::new(bytes), limits);
+    decoder.set_transformations(png::Transformations::EXPAND);
+    let mut reader = decoder.read_info().map_err(undecodable)?;
+    let (width, height) = (reader.info().width, reader.info().height);
+    check_size(width, height)?;
+    let channels = match reader.output_color_type() {
+        (color, png::BitDepth::Eight) => color.samples(),
+        (color, depth) => {
             return Err(ImageProblem::Color {
-                color: describe(other),
+                color: describe(color, depth),
             });
         }
     };
-    let mut data = vec![0; decoder.total_bytes() as usize];
-    decoder
-        .read_image(&mut data)
-        .map_err(|e| ImageProblem::Undecodable(e.to_string()))?;
+    let size = reader
+        .output_buffer_size()
+        .ok_or(ImageProblem::TooLarge { width, height })?;
+    let mut data = vec![0; size];
+    let frame = reader.next_frame(&mut data).map_err(undecodable)?;
+    data.truncate(frame.buffer_size());
     Ok(Pixels {
         width: width as usize,
         height: height as usize,
@@ -162,15 +177,22 @@ pub(crate) fn read_pixels(path: &Path) -> Result<Pixels, ImageProblem> {
     })
 }
 
-fn describe(color: ColorType) -> String {
-    match color {
-        ColorType::L16 => "16-bit gray".to_string(),
-        ColorType::La16 => "16-bit gray+alpha".to_string(),
-        ColorType::Rgb16 => "16-bit RGB".to_string(),
-        ColorType::Rgba16 => "16-bit RGBA".to_string(),
-        ColorType::Rgb32F | ColorType::Rgba32F => "floating-point".to_string(),
-        other => format!("{other:?}"),
-    }
+fn describe(color: png::ColorType, depth: png::BitDepth) -> String {
+    let bits = match depth {
+        png::BitDepth::One => 1,
+        png::BitDepth::Two => 2,
+        png::BitDepth::Four => 4,
+        png::BitDepth::Eight => 8,
+        png::BitDepth::Sixteen => 16,
+    };
+    let kind = match color {
+        png::ColorType::Grayscale => "gray",
+        png::ColorType::GrayscaleAlpha => "gray+alpha",
+        png::ColorType::Rgb => "RGB",
+        png::ColorType::Rgba => "RGBA",
+        png::ColorType::Indexed => "indexed-colour",
+    };
+    format!("{bits}-bit {kind}")
 }
 
 /// The cells of `pixels` classified by `classification`, bottom row first (the image's last

@@ -35,10 +35,20 @@ pub(crate) struct WorkspaceTable {
     pub smoothing: Option<f64>,
     /// Blocked components of fewer cells are noise (grid maps).
     pub min_speck_cells: Option<i64>,
+    /// What the image border means where the free space reaches it (grid maps).
+    pub open_border: Option<OpenBorderName>,
     pub center: Option<[f64; 2]>,
     pub tolerance: Option<f64>,
     pub nodes: Option<i64>,
     pub robot_radius: Option<f64>,
+}
+
+/// `workspace.open_border`.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub(crate) enum OpenBorderName {
+    Unknown,
+    Refuse,
 }
 
 /// A shape, `shape = "…"` selecting the kind; angles in radians.

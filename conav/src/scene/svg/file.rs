@@ -17,7 +17,7 @@
 use std::path::Path;
 
 use kurbo::{Affine, Point};
-use resvg::usvg::{self, roxmltree, tiny_skia_path};
+use usvg::{self, roxmltree, tiny_skia_path};
 
 use super::path_data::{Builder, Curve, Subpath, parse_path_data};
 use super::{SvgProblem, check_tolerance, outline};
