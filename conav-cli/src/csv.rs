@@ -12,7 +12,8 @@ pub type Row = (usize, C64);
 pub fn read_points(path: &Path) -> Result<Vec<Row>> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    parse_points(&text).with_context(|| format!("in {}", path.display()))
+    // The same form as the errors of rows that cannot be evaluated: "pts.csv, line 3: …".
+    parse_points(&text).map_err(|e| anyhow::anyhow!("{}, {e}", path.display()))
 }
 
 fn parse_points(text: &str) -> Result<Vec<Row>> {

@@ -9,13 +9,15 @@ use anyhow::{Context, Result};
 use conav::conformal::ConformalMap;
 use conav::scene::Scene;
 
+use crate::failures::Status;
 use crate::map_cmd::build_map;
 use crate::output::Staged;
 use crate::simulate_cmd::{Outcome, robot_label, simulate, summary_json, trajectories_csv};
 
 #[derive(clap::Args, Debug)]
 pub struct DemoArgs {
-    /// Output directory (written only if everything succeeds).
+    /// Output directory (written whenever every scene could be run; exit status 3 if some
+    /// robot did not arrive).
     #[arg(long, default_value = "out/demo")]
     pub out: PathBuf,
 }
@@ -61,9 +63,10 @@ const OFFICE_FILES: [(&str, &[u8]); 2] = [
     ),
 ];
 
-pub fn run(args: &DemoArgs) -> Result<()> {
+pub fn run(args: &DemoArgs) -> Result<Status> {
     let started = Instant::now();
-    let mut progress = crate::progress::StepProgress::new(4);
+    let mut status = Status::Done;
+    let mut progress = crate::progress::StepProgress::new(4, true);
     let mut staged = Staged::default();
     let mut report = String::new();
     writeln!(report, "# conav demo report\n").unwrap();
@@ -120,6 +123,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         };
         let (map, seconds) = timed_map(&scene, shipped.name)?;
         let outcome = simulate(&scene, &map, std::path::Path::new(shipped.name))?;
+        status = status.and(crate::failures::tell(shipped.name, &scene, &outcome));
         staged.add(
             format!("{prefix}-trajectories.csv"),
             trajectories_csv(&outcome.runs),
@@ -155,7 +159,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         written.len(),
         args.out.display()
     );
-    Ok(())
+    Ok(status)
 }
 
 fn load(shipped: &Shipped) -> Result<Scene> {

@@ -18,9 +18,15 @@ pub struct MapArgs {
     /// Print the report as one JSON object.
     #[arg(long)]
     pub json: bool,
-    /// Expert override: nodes per boundary (even, 8 to 4096); disables automatic refinement.
-    #[arg(long)]
+    /// Expert override: nodes per boundary, a power of two from 16 to 4096 (as `nodes` in a
+    /// scene); disables automatic refinement.
+    #[arg(long, value_parser = parse_nodes)]
     pub nodes: Option<usize>,
+    /// Also measure evaluation times on this machine (T and T′, the inside check, a control
+    /// query, the inverse; medians of repeated runs, about a second); with `--json` as
+    /// `eval_ns`, `checked_eval_ns`, `query_ns` and `inverse_ns`.
+    #[arg(long)]
+    pub timing: bool,
     /// Save the built map to this file (versioned JSON with the geometry's fingerprint), for
     /// `--map` on `eval` and `simulate`.
     #[arg(long)]
@@ -58,13 +64,19 @@ pub fn run(args: &MapArgs) -> Result<()> {
                 map.save(file)
                     .with_context(|| format!("saving the map to {}", file.display()))?;
             }
-            let timing = measure(&scene, &map)?;
+            let timing = if args.timing {
+                Some(measure(&scene, &map)?)
+            } else {
+                None
+            };
             if args.json {
                 let mut v = report_json(map.report());
-                v["eval_ns"] = json!(timing.eval_ns);
-                v["checked_eval_ns"] = json!(timing.checked_eval_ns);
-                v["query_ns"] = json!(timing.query_ns);
-                v["inverse_ns"] = json!(timing.inverse_ns);
+                if let Some(timing) = &timing {
+                    v["eval_ns"] = json!(timing.eval_ns);
+                    v["checked_eval_ns"] = json!(timing.checked_eval_ns);
+                    v["query_ns"] = json!(timing.query_ns);
+                    v["inverse_ns"] = json!(timing.inverse_ns);
+                }
                 v["compact"] = compact_json(&map);
                 if let Some(grid) = grid_json(&scene) {
                     v["occupancy"] = grid;
@@ -73,10 +85,12 @@ pub fn run(args: &MapArgs) -> Result<()> {
             } else {
                 print_summary(&scene, map.report());
                 print_compact(&map);
-                println!(
-                    "on this machine: (T, T′) {:.0} ns, with the inside check {:.0} ns, control query {:.0} ns, inverse {:.0} ns (medians)",
-                    timing.eval_ns, timing.checked_eval_ns, timing.query_ns, timing.inverse_ns
-                );
+                if let Some(timing) = &timing {
+                    println!(
+                        "on this machine: (T, T′) {:.0} ns, with the inside check {:.0} ns, control query {:.0} ns, inverse {:.0} ns (medians)",
+                        timing.eval_ns, timing.checked_eval_ns, timing.query_ns, timing.inverse_ns
+                    );
+                }
                 if let Some(file) = &args.save {
                     println!("saved the map to {}", file.display());
                 }
@@ -138,6 +152,15 @@ fn print_compact(map: &ConformalMap) {
             );
         }
     }
+}
+
+/// `--nodes`: the rule of `nodes` in a scene file (a power of two from 16 to 4096).
+pub fn parse_nodes(text: &str) -> Result<usize, String> {
+    let (lo, hi) = (conav::scene::MIN_NODES, conav::scene::MAX_NODES);
+    text.parse::<usize>()
+        .ok()
+        .filter(|n| n.is_power_of_two() && (lo..=hi).contains(n))
+        .ok_or_else(|| format!("{text:?} is not a power of two from {lo} to {hi}"))
 }
 
 pub fn load_scene(path: &Path) -> Result<Scene> {
@@ -277,10 +300,15 @@ fn print_summary(scene: &Scene, r: &KoebeReport) {
         );
     }
     println!("nodes: outer {}", r.nodes[0]);
+    let names: Vec<String> = (0..r.circles.len())
+        .map(|i| scene.boundary_name(BoundaryRole::Obstacle(i)).to_string())
+        .collect();
+    // Columns stay aligned however long the shape names are.
+    let width = names.iter().map(|n| n.chars().count()).max().unwrap_or(0);
     for (i, d) in r.circles.iter().enumerate() {
         println!(
-            "  {:<28} nodes {:>5}  circle centre ({:+.12}, {:+.12}) radius {:.12}",
-            scene.boundary_name(BoundaryRole::Obstacle(i)).to_string(),
+            "  {:<width$} nodes {:>5}  circle centre ({:+.12}, {:+.12}) radius {:.12}",
+            names[i],
             r.nodes[i + 1],
             d.center.re,
             d.center.im,

@@ -6,12 +6,13 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use conav::conformal::ConformalMap;
-use conav::mission::{Mission, RobotRun};
-use conav::navigation::CriticalPointParams;
+use conav::mission::{Ending, Mission, RobotRun, Verdict, passing_exponent};
+use conav::navigation::{CriticalPointParams, CriticalPointReport};
 use conav::scene::Scene;
 use conav::transform::BoundaryRole;
 use serde_json::{Value, json};
 
+use crate::failures::Status;
 use crate::map_cmd::{load_scene, obtain_map};
 use crate::output::Staged;
 
@@ -19,18 +20,20 @@ use crate::output::Staged;
 pub struct SimulateArgs {
     /// Scene file (TOML) with `[navigation]` and `[[robots]]`.
     pub scene: PathBuf,
-    /// Output directory (created; written only if the whole run succeeds).
+    /// Output directory (created; written whenever the robots could be run, also when some
+    /// did not arrive: then the exit status is 3).
     #[arg(long, default_value = "out/simulate")]
     pub out: PathBuf,
-    /// Expert override: nodes per boundary.
-    #[arg(long)]
+    /// Expert override: nodes per boundary, a power of two from 16 to 4096 (as `nodes` in a
+    /// scene).
+    #[arg(long, value_parser = crate::map_cmd::parse_nodes)]
     pub nodes: Option<usize>,
     /// Use a map saved by `conav map --save` instead of building it.
     #[arg(long)]
     pub map: Option<PathBuf>,
 }
 
-pub fn run(args: &SimulateArgs) -> Result<()> {
+pub fn run(args: &SimulateArgs) -> Result<Status> {
     let scene = load_scene(&args.scene)?;
     if scene.robots.is_empty() {
         bail!(
@@ -38,8 +41,12 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             args.scene.display()
         );
     }
+    let mut progress = crate::progress::StepProgress::new(3, false);
+    progress.step("building the map");
     let map = obtain_map(&scene, &args.scene, args.map.as_deref(), args.nodes)?;
+    progress.step(&format!("running {} robots", scene.robots.len()));
     let outcome = simulate(&scene, &map, &args.scene)?;
+    progress.step("drawing the figures");
     let mut staged = Staged::default();
     staged.add("trajectories.csv", trajectories_csv(&outcome.runs));
     staged.add(
@@ -53,10 +60,15 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         &scene,
         "",
     )?;
+    progress.finish();
     let written = staged.commit(&args.out)?;
     print_outcome(&scene, &outcome.runs);
     println!("wrote {} files to {}", written.len(), args.out.display());
-    Ok(())
+    Ok(crate::failures::tell(
+        &args.scene.display().to_string(),
+        &scene,
+        &outcome,
+    ))
 }
 
 /// A scene's mission and its runs.
@@ -64,6 +76,13 @@ pub struct Outcome<'m> {
     pub mission: Mission<'m>,
     pub runs: Vec<RobotRun>,
     pub critical: Value,
+    /// The critical-point check of φ for the mission's goal and k.
+    pub report: CriticalPointReport,
+    /// How each run ended, in scene order.
+    pub verdicts: Vec<Verdict>,
+    /// The smallest larger k that passes the check, searched when the check failed or a robot
+    /// stopped at a spurious minimum.
+    pub passing_k: Option<u32>,
     pub seconds: f64,
 }
 
@@ -92,11 +111,27 @@ pub fn simulate<'m>(scene: &Scene, map: &'m ConformalMap, path: &Path) -> Result
         "saddles": report.saddles.len(),
         "maxima": report.maxima.len(),
         "degenerate": report.degenerate.len(),
+        "spurious_minima": report.spurious_minima().map(|p| json!([p.w.re, p.w.im])).collect::<Vec<_>>(),
     });
+    let verdicts: Vec<Verdict> = runs
+        .iter()
+        .map(|r| Verdict::of(r, mission.navigation(), &report, mission.sim_params()))
+        .collect();
+    let at_minimum = verdicts
+        .iter()
+        .any(|v| matches!(v.ending, Ending::SpuriousMinimum { .. }));
+    let passing_k = if !report.ok || at_minimum {
+        passing_exponent(mission.navigation(), &CriticalPointParams::default())
+    } else {
+        None
+    };
     Ok(Outcome {
         mission,
         runs,
         critical,
+        report,
+        verdicts,
+        passing_k,
         seconds,
     })
 }
@@ -121,10 +156,12 @@ pub fn summary_json(scene: &Scene, map: &ConformalMap, outcome: &Outcome<'_>) ->
     let runs: Vec<Value> = outcome
         .runs
         .iter()
-        .map(|r| {
+        .enumerate()
+        .map(|(i, r)| {
             let s = &r.summary;
             json!({
                 "robot": r.index,
+                "verdict": crate::failures::verdict_json(outcome, i),
                 "model": r.robot.model.name(),
                 "start": [s.start.re, s.start.im],
                 "reached_goal": s.reached_goal,

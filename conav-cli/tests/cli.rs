@@ -252,10 +252,8 @@ fn saved_map_gives_identical_answers_inverse_round_trips_and_mismatch_is_refused
     ]);
     assert!(out.status.success(), "{}", stderr(&out));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    for key in ["eval_ns", "query_ns"] {
-        let ns = v[key].as_f64().unwrap_or(f64::NAN);
-        assert!(ns > 0.0 && ns.is_finite(), "{key} = {ns}");
-    }
+    // Timing is opt-in (`--timing`, see consistency.rs).
+    assert!(v.get("eval_ns").is_none(), "timed without --timing: {v}");
     let pts = temp_file("saved", "points.csv", "x,y\n0.3,0.2\n1.0,0.6\n-0.2,-0.9\n");
     let built = conav(&[
         "eval",

@@ -13,7 +13,7 @@ pub enum MissionError {
     NoNavigation,
     /// `navigation.k` is not a whole number the navigation function accepts.
     #[error(
-        "navigation.k = {k} is not usable: the navigation function needs a whole number in 1..={max}",
+        "navigation.k = {k} is not usable: the navigation function needs a whole number from 1 to {max}",
         max = crate::navigation::MAX_EXPONENT
     )]
     InvalidExponent { k: f64 },

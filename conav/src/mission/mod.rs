@@ -5,6 +5,8 @@
 //! * [`error`] — [`MissionError`], naming the robot (`robots[2]`).
 //! * [`lyapunov`] — [`LyapunovCheck`]: is V non-increasing along the samples, up to a tolerance.
 //! * [`outcome`] — [`RobotRun`] and [`RunSummary`]: one robot's record and its summary.
+//! * [`arrival`] — [`Verdict`]: how a run that did not arrive ended (time limit, flat field,
+//!   saddle, spurious minimum) and what to change in the scene.
 //! * [`plan`] — [`Mission`]: the navigation function built once, robots run in parallel,
 //!   the critical-point check of the exponent.
 //! * [`timing`] — self-measurement of (T, T′), control-query and inverse times on this machine.
@@ -55,6 +57,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod arrival;
 pub mod error;
 pub mod lyapunov;
 pub mod outcome;
@@ -62,6 +65,7 @@ pub mod params;
 pub mod plan;
 pub mod timing;
 
+pub use arrival::{Ending, Verdict, passing_exponent};
 pub use error::{MissionError, RobotError};
 pub use lyapunov::LyapunovCheck;
 pub use outcome::{BoundaryClearance, RobotRun, RunSummary};

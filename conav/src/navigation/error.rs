@@ -8,7 +8,7 @@ use crate::transform::{BoundaryRole, EvalError, Location};
 pub enum NavigationError {
     /// The Koditschek–Rimon exponent is outside `1..=MAX_EXPONENT`.
     #[error(
-        "navigation exponent k = {k} is out of range: use an integer in 1..={max} (default 6)",
+        "navigation exponent k = {k} is out of range: use a whole number from 1 to {max} (default 6)",
         max = super::MAX_EXPONENT
     )]
     InvalidExponent { k: u32 },
