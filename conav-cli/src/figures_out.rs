@@ -3,8 +3,8 @@
 use anyhow::{Context, Result};
 use conav::conformal::{ConformalMap, KoebeParams};
 use conav::figures::{
-    FigureSet, NavigationFigureParams, PolarGridParams, SweepParams, blocked_cells, first_sweep,
-    polar_grid, sphere_world_figure, workspace_figure,
+    FigureSet, NavigationFigureParams, PolarGridParams, SweepParams, first_sweep, polar_grid,
+    sphere_world_figure, workspace_figure, workspace_figure_on_grid,
 };
 use conav::mission::{Mission, RobotRun};
 use conav::plot::Figure;
@@ -64,11 +64,11 @@ pub fn add_mission_figures(
 ) -> Result<()> {
     let params = NavigationFigureParams::default();
     let nav = mission.navigation();
-    let mut workspace = workspace_figure(nav, runs, &params)?;
-    // Grid maps: the real walls under the smoothed, grown boundaries.
-    if let Some(grid) = &scene.occupancy {
-        blocked_cells(&mut workspace, grid.free_space.field.grid());
-    }
+    // Grid maps: the real walls (to the grid's border) under the smoothed, grown boundaries.
+    let workspace = match &scene.occupancy {
+        Some(grid) => workspace_figure_on_grid(nav, runs, &params, grid.free_space.field.grid())?,
+        None => workspace_figure(nav, runs, &params)?,
+    };
     add_figure(staged, &name(prefix, "workspace"), &workspace)?;
     add_figure(
         staged,

@@ -366,6 +366,36 @@ fn demo_writes_the_papers_figures_and_report() {
             assert!(len > 1000, "{stem}.{ext}: {len} bytes");
         }
     }
+    // Not a terminal: one progress line per step on stderr.
+    for step in 1..=4 {
+        let line = format!("conav: step {step}/4: ");
+        assert!(
+            stderr(&out).contains(&line),
+            "no {line:?}: {}",
+            stderr(&out)
+        );
+    }
+    let svg = |stem: &str| std::fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap();
+    for stem in ["fig2-workspace", "fig4-workspace", "office-workspace"] {
+        let text = svg(stem);
+        assert!(
+            text.contains("level sets of φ∘T"),
+            "{stem}: no contour caption"
+        );
+        assert!(
+            text.contains("\nobstacles[0]\n"),
+            "{stem}: obstacles unlabelled"
+        );
+    }
+    assert!(
+        svg("office-sphere-world").contains("circled"),
+        "tiny disk not noted"
+    );
+    assert!(
+        !svg("fig1-polar-grid").contains("z_c"),
+        "z_c printed literally"
+    );
+    assert!(svg("fig1-first-sweep").contains("obstacles[0] (ellipse)"));
     let report = std::fs::read_to_string(dir.join("report.md")).expect("report.md");
     for needle in [
         "5.4675e-14",

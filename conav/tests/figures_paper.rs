@@ -176,7 +176,7 @@ fn first_sweep_panel_of_paper_fig1() {
     let svg = std::fs::read_to_string(&saved.svg).unwrap();
     for title in [
         "0: workspace",
-        "1: obstacle 1 (ellipse) → disk",
+        "1: obstacles[0] (ellipse) → disk",
         "outer boundary → unit disk",
     ] {
         assert!(svg.contains(title), "panel title {title:?}");

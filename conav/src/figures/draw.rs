@@ -5,7 +5,9 @@ use super::trajectory::densify;
 use crate::C64;
 use crate::geometry::Region;
 use crate::mission::RobotRun;
-use crate::plot::{Color, Figure, Fill, LegendKey, Marker, MarkerStyle, Stroke, palette};
+use crate::plot::{
+    Color, Figure, Fill, LegendKey, Marker, MarkerStyle, Placement, Stroke, TextStyle, palette,
+};
 use crate::scene::{RobotModel, RobotSpec};
 use crate::transform::{BoundaryRole, SphereWorld};
 use std::f64::consts::TAU;
@@ -43,6 +45,82 @@ pub(crate) fn workspace_obstacles(fig: &mut Figure, region: &Region) {
         fig.filled_closed_curve(
             &boundary_points(region, BoundaryRole::Obstacle(i)),
             Fill::OBSTACLE,
+        );
+    }
+}
+
+/// Size of the obstacle labels.
+const LABEL_SIZE: f64 = 8.5;
+
+/// Writes `obstacles[i]` centred at `at` (a point inside obstacle i) in black on a
+/// translucent white box, readable over light obstacles and dark grid cells alike.
+pub(crate) fn obstacle_label(fig: &mut Figure, at: C64, i: usize) {
+    let text = format!("obstacles[{i}]");
+    let per_px = 1.0 / pixels_per_unit(fig);
+    let half = C64::new(
+        0.5 * (crate::plot::font::text_width(&text, LABEL_SIZE) + 4.0),
+        0.65 * LABEL_SIZE,
+    ) * per_px;
+    let corners = [
+        at - half,
+        at + C64::new(half.re, -half.im),
+        at + half,
+        at + C64::new(-half.re, half.im),
+    ];
+    fig.filled_closed_curve(&corners, Fill::solid(Color::WHITE.with_alpha(0.75)));
+    fig.label(
+        at,
+        text,
+        TextStyle::new(Color::BLACK, LABEL_SIZE, Placement::Center),
+    );
+}
+
+/// Output pixels per world unit of `fig` (one scale for both axes).
+fn pixels_per_unit(fig: &Figure) -> f64 {
+    let (x0, _) = fig.to_pixel(C64::new(0.0, 0.0));
+    let (x1, _) = fig.to_pixel(C64::new(1.0, 0.0));
+    (x1 - x0).abs()
+}
+
+/// A disk drawn smaller than this radius (output pixels) is circled at this radius and its
+/// label put beside it.
+pub(crate) const MIN_DRAWN_RADIUS_PX: f64 = 5.0;
+/// The ring around a disk too small to see.
+const TINY_RING: Stroke = Stroke::new(Color::BLACK, 1.2);
+
+/// Labels every disk of `world` with its obstacle index; disks drawn smaller than
+/// [`MIN_DRAWN_RADIUS_PX`] get a black ring at that radius, the label beside it and a legend note
+/// with the true radius (draw after the trajectories and markers, so nothing hides them).
+pub(crate) fn sphere_labels(fig: &mut Figure, world: &SphereWorld) {
+    let px_per_unit = pixels_per_unit(fig);
+    for (i, d) in world.obstacles.iter().enumerate() {
+        let drawn_px = d.radius * px_per_unit;
+        if drawn_px >= 3.0 * MIN_DRAWN_RADIUS_PX {
+            obstacle_label(fig, d.center, i);
+            continue;
+        }
+        if drawn_px < MIN_DRAWN_RADIUS_PX {
+            let ring = MIN_DRAWN_RADIUS_PX / px_per_unit;
+            fig.closed_curve(&circle(d.center, ring, CIRCLE_POINTS), TINY_RING);
+            fig.legend_entry(
+                format!(
+                    "obstacles[{i}]: radius {:.2e}, circled (too small to see)",
+                    d.radius
+                ),
+                LegendKey::Line(TINY_RING),
+            );
+        }
+        // Beside the disk (or its ring), clear of it, on the side towards the centre.
+        let gap = d.radius.max(MIN_DRAWN_RADIUS_PX / px_per_unit);
+        let (side, placement) = if d.center.re > 0.0 {
+            (-gap, Placement::Left)
+        } else {
+            (gap, Placement::Right)
+        };
+        fig.label(
+            d.center + C64::new(side, 0.0),
+            format!("obstacles[{i}]"),
+            TextStyle::new(Color::BLACK, LABEL_SIZE, placement).with_offset(3.0),
         );
     }
 }

@@ -1,7 +1,8 @@
 //! The reference paper's figures, built from a map, a navigation function and mission runs on
 //! top of [`crate::plot`]. Every function returns plain figures; saving is the caller's job.
 //!
-//! * [`workspace`] — level sets of φ∘T, obstacles and trajectories in the workspace (Figs. 2, 4).
+//! * [`workspace`] — level sets of φ∘T, labelled obstacles and trajectories in the workspace
+//!   (Figs. 2, 4); on a grid map with its occupied cells.
 //! * [`cells`] — a grid map's blocked cells drawn over a workspace figure.
 //! * [`sphere`] — level sets of φ and the trajectories mapped through T (Fig. 3).
 //! * [`sweep`] — the boundaries after each step of the first Koebe sweep (Fig. 1).
@@ -69,4 +70,4 @@ pub use set::FigureSet;
 pub use sphere::sphere_world_figure;
 pub use sweep::{FirstSweep, SweepParams, SweepStep, first_sweep};
 pub use trajectory::{densify, mapped_trajectory};
-pub use workspace::{NavigationFigureParams, workspace_figure};
+pub use workspace::{NavigationFigureParams, workspace_figure, workspace_figure_on_grid};

@@ -25,7 +25,7 @@ pub struct PolarGridParams {
     pub spacing: f64,
     /// Width of each figure in pixels. Default 480.
     pub width_px: u32,
-    /// Title above the panel. Default "Polar grid around z_c and its image under T".
+    /// Title above the panel. Default "Polar grid around the map centre (where T = 0) and its image under T".
     pub title: Option<String>,
 }
 
@@ -36,7 +36,9 @@ impl Default for PolarGridParams {
             rays: 24,
             spacing: 1.0 / 1500.0,
             width_px: 480,
-            title: Some("Polar grid around z_c and its image under T".to_string()),
+            title: Some(
+                "Polar grid around the map centre (where T = 0) and its image under T".to_string(),
+            ),
         }
     }
 }

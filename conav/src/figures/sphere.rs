@@ -1,5 +1,6 @@
 //! The sphere-world figure (paper Fig. 3): the unit circle and the obstacle disks, level sets
-//! of φ, the trajectories carried through T, and the markers at T(start) and T(goal).
+//! of φ, the trajectories carried through T, and the markers at T(start) and T(goal); disks
+//! labelled with their obstacle index, those too small to see circled.
 
 use super::draw;
 use super::error::FigureError;
@@ -41,6 +42,14 @@ pub fn sphere_world_figure(
         map.region().diameter() / 2000.0,
         &carry,
         nav.goal_image().w,
+    );
+    draw::sphere_labels(&mut fig, map.sphere_world());
+    fig.legend_entry(
+        "level sets of φ (violet low → yellow high)",
+        crate::plot::LegendKey::Line(super::workspace::contour_key(
+            &params.levels,
+            ContourStyle::default(),
+        )),
     );
     Ok(fig)
 }

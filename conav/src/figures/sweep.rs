@@ -1,6 +1,6 @@
 //! The first sweep of the Koebe iteration (paper Fig. 1): the workspace, then the images of all
-//! boundaries after each step of sweep 1 — obstacle 1's exterior onto the exterior of a disk,
-//! …, obstacle M's, and finally the interior of the outer boundary onto the unit disk.
+//! boundaries after each step of sweep 1 — obstacles[0]'s exterior onto the exterior of a disk,
+//! …, obstacles[M−1]'s, and finally the interior of the outer boundary onto the unit disk.
 //!
 //! [`FirstSweep`] is an observer for [`ConformalMap::compute`]: it keeps the boundary-node
 //! images of every step of sweep 1 (of the last build, if the solver refined its node counts
@@ -35,7 +35,8 @@ pub struct FirstSweep {
 /// Settings of the first-sweep panel.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepParams {
-    /// Width of each small figure in pixels. Default 300.
+    /// Width of each small figure in pixels. Default 340 (room for a title naming an
+    /// inverted ellipse).
     pub width_px: u32,
     /// Figures per row. Default 3.
     pub columns: usize,
@@ -48,7 +49,7 @@ pub struct SweepParams {
 impl Default for SweepParams {
     fn default() -> Self {
         SweepParams {
-            width_px: 300,
+            width_px: 340,
             columns: 3,
             points: 2048,
             title: Some("First sweep of the Koebe iteration".to_string()),
@@ -145,13 +146,14 @@ pub fn first_sweep(
     Ok((map, figures))
 }
 
-/// "obstacle 2 (inverted ellipse)".
+/// "obstacles[1] (inverted ellipse)".
 fn shape_name(region: &Region, role: BoundaryRole, i: usize) -> String {
     let kind = match region.shape(role).kind() {
         "letter_c" => "letter C".to_string(),
         other => other.replace('_', " "),
     };
-    format!("obstacle {} ({kind})", i + 1)
+    // Counted from 0, as the reports name obstacles.
+    format!("obstacles[{i}] ({kind})")
 }
 
 /// One small figure: the domain between the outer curve and the obstacle curves, the curve
@@ -163,9 +165,16 @@ fn step_figure(
     params: &SweepParams,
 ) -> Result<Figure, FigureError> {
     let bounds = Bounds::around(curves.iter().flatten().copied(), 0.04)?;
+    // The workspace is the z-plane; after a step the boundaries lie in an intermediate plane.
+    let (x, y) = if mapped.is_none() {
+        ("x", "y")
+    } else {
+        ("Re", "Im")
+    };
     let mut fig = Figure::new(bounds, params.width_px)
         .title(title)
-        .axis_labels("", "");
+        .axis_labels(x, y)
+        .tick_spacing(45.0);
     let edge = |role| {
         if mapped == Some(role) {
             MAPPED_EDGE

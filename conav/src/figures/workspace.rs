@@ -2,7 +2,10 @@
 //! obstacles filled, every robot's trajectory in its own colour, start and goal markers.
 //!
 //! φ∘T is sampled on a grid over the workspace's bounding box with NaN outside the workspace
-//! (by `locate`), so level sets end at the boundaries instead of running along them.
+//! (by `locate`), so level sets end at the boundaries instead of running along them. Obstacles
+//! are labelled with their index as reports name them (`obstacles[4]`); the legend, below the
+//! plot, says what the contours are. [`workspace_figure_on_grid`] also draws a grid map's
+//! occupied cells, over the grid's whole extent (the outer walls sit at its border).
 
 use super::draw;
 use super::error::FigureError;
@@ -11,8 +14,11 @@ use crate::C64;
 use crate::conformal::ConformalMap;
 use crate::mission::RobotRun;
 use crate::navigation::PulledBack;
-use crate::plot::{Bounds, Color, ContourStyle, Figure, LegendPosition, ScalarGrid};
-use crate::transform::{BoundaryRole, Location, Transformation};
+use crate::occupancy::OccupancyGrid;
+use crate::plot::{
+    Bounds, Color, ContourStyle, Figure, LegendKey, LegendPosition, ScalarGrid, Stroke,
+};
+use crate::transform::{Location, Transformation};
 
 /// Settings of the workspace and sphere-world figures.
 #[derive(Clone, Debug, PartialEq)]
@@ -23,7 +29,8 @@ pub struct NavigationFigureParams {
     pub grid: usize,
     /// Contour levels of φ. Default [`navigation_levels`]`(`[`DEFAULT_LEVEL_COUNT`]`)`.
     pub levels: Vec<f64>,
-    /// Legend corner. Default upper right (outside the elliptical workspaces of the paper).
+    /// Where the legend goes. Default [`LegendPosition::Below`]: outside the axes, covering
+    /// nothing.
     pub legend: LegendPosition,
     /// Title above the plot; `None`: no title.
     pub title: Option<String>,
@@ -37,7 +44,7 @@ impl Default for NavigationFigureParams {
             width_px: 640,
             grid: 400,
             levels: navigation_levels(DEFAULT_LEVEL_COUNT),
-            legend: LegendPosition::UpperRight,
+            legend: LegendPosition::Below,
             title: None,
             colors: Vec::new(),
         }
@@ -78,28 +85,43 @@ pub fn workspace_figure(
     runs: &[RobotRun],
     params: &NavigationFigureParams,
 ) -> Result<Figure, FigureError> {
+    build(nav, runs, params, None)
+}
+
+/// [`workspace_figure`] for a workspace traced from `grid`: the figure spans the grid's whole
+/// extent and shows its occupied and unknown cells under the obstacle labels and trajectories.
+pub fn workspace_figure_on_grid(
+    nav: &PulledBack<'_, ConformalMap>,
+    runs: &[RobotRun],
+    params: &NavigationFigureParams,
+    grid: &OccupancyGrid,
+) -> Result<Figure, FigureError> {
+    build(nav, runs, params, Some(grid))
+}
+
+fn build(
+    nav: &PulledBack<'_, ConformalMap>,
+    runs: &[RobotRun],
+    params: &NavigationFigureParams,
+    grid: Option<&OccupancyGrid>,
+) -> Result<Figure, FigureError> {
     let map = nav.map();
     let region = map.region();
     let bb = region.bounding_box();
-    let pad = 0.03 * bb.size().re.max(bb.size().im);
-    // A workspace that fills its bounding box (rooms, grid maps) gets headroom for the legend,
-    // which would otherwise cover part of it; ellipses leave the corners free.
-    let corner = bb.max - 0.1 * bb.size();
-    let headroom = match (params.legend, region.locate(corner)) {
-        (
-            LegendPosition::UpperRight | LegendPosition::UpperLeft,
-            Location::Inside | Location::Outside(BoundaryRole::Obstacle(_)),
-        ) => {
-            // The plot area is about 85 % of the figure's width.
-            let per_px = (bb.size().re + 2.0 * pad) / (0.85 * f64::from(params.width_px));
-            Figure::legend_height_px(runs.len() + 2) * per_px
+    let (mut lo, mut hi) = (bb.min, bb.max);
+    if let Some(grid) = grid {
+        let corners = [
+            grid.from_grid(C64::new(0.0, 0.0)),
+            grid.from_grid(C64::new(grid.width() as f64, grid.height() as f64)),
+        ];
+        for c in corners {
+            lo = C64::new(lo.re.min(c.re), lo.im.min(c.im));
+            hi = C64::new(hi.re.max(c.re), hi.im.max(c.im));
         }
-        _ => 0.0,
-    };
-    let bounds = Bounds::new(
-        bb.min - C64::new(pad, pad),
-        bb.max + C64::new(pad, pad + headroom),
-    )?;
+    }
+    let size = hi - lo;
+    let pad = 0.03 * size.re.max(size.im);
+    let bounds = Bounds::new(lo - C64::new(pad, pad), hi + C64::new(pad, pad))?;
     let (nx, ny) = grid_size(&bounds, params.grid);
     let phi = nav.sphere_function();
     let field = ScalarGrid::sample(&bounds, nx, ny, |z| match map.locate(z) {
@@ -108,8 +130,15 @@ pub fn workspace_figure(
     });
     let mut fig = figure(bounds, params);
     draw::workspace_exterior(&mut fig, region);
-    fig.contours(&field, &params.levels, ContourStyle::default());
+    let style = ContourStyle::default();
+    fig.contours(&field, &params.levels, style);
     draw::workspace_obstacles(&mut fig, region);
+    if let Some(grid) = grid {
+        super::cells::blocked_cells(&mut fig, grid);
+    }
+    for i in 0..region.obstacle_count() {
+        draw::obstacle_label(&mut fig, region.interior_point(i), i);
+    }
     let identity = |points: &[C64]| points.to_vec();
     draw::runs(
         &mut fig,
@@ -119,5 +148,21 @@ pub fn workspace_figure(
         &identity,
         nav.goal(),
     );
+    fig.legend_entry(
+        "level sets of φ∘T (violet low → yellow high)",
+        LegendKey::Line(contour_key(&params.levels, style)),
+    );
     Ok(fig)
+}
+
+/// The legend key of the contours: the colour of the middle level.
+pub(crate) fn contour_key(levels: &[f64], style: ContourStyle) -> Stroke {
+    let finite: Vec<f64> = levels.iter().copied().filter(|l| l.is_finite()).collect();
+    let (lo, hi) = finite
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &l| {
+            (a.min(l), b.max(l))
+        });
+    let mid = finite.get(finite.len() / 2).copied().unwrap_or(0.5);
+    Stroke::new(style.colors.color(mid, lo, hi), style.width.max(1.0))
 }

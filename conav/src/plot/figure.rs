@@ -95,6 +95,8 @@ pub struct Figure {
     pub(crate) legend: Vec<LegendEntry>,
     pub(crate) items: Vec<Item>,
     pub(crate) png_scale: f32,
+    /// Smallest preferred distance between ticks, in output pixels.
+    pub(crate) tick_spacing_px: f64,
 }
 
 /// The files written by [`Figure::save`].
@@ -124,7 +126,22 @@ impl Figure {
             legend: Vec::new(),
             items: Vec::new(),
             png_scale: 1.0,
+            tick_spacing_px: layout::TICK_SPACING_PX,
         }
+    }
+
+    /// Sets the smallest preferred distance between axis ticks in output pixels (default 80;
+    /// small panels want less to show more than two ticks).
+    ///
+    /// # Panics
+    /// If `px` is not in [20, 400].
+    pub fn tick_spacing(mut self, px: f64) -> Figure {
+        assert!(
+            (20.0..=400.0).contains(&px),
+            "tick spacing {px} px is outside [20, 400]"
+        );
+        self.tick_spacing_px = px;
+        self
     }
 
     /// Sets the title shown above the plot.
@@ -139,13 +156,13 @@ impl Figure {
         self
     }
 
-    /// Where the legend goes (default: upper right).
     /// The height in pixels of a legend box with `entries` rows (for making room for it).
     pub fn legend_height_px(entries: usize) -> f64 {
         // PAD + rows of 1.45 font sizes + the inset from the plot edge (see `legend`).
         6.0 + entries as f64 * 1.45 * super::layout::LEGEND_FONT + 12.0
     }
 
+    /// Where the legend goes (default: upper right).
     pub fn legend_position(mut self, position: LegendPosition) -> Figure {
         self.legend_position = position;
         self

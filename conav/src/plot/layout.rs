@@ -7,7 +7,7 @@
 use super::Figure;
 use super::bounds::{Bounds, nice_ticks, tick_label};
 use super::font;
-use super::style::{Color, Stroke};
+use super::style::{Color, LegendPosition, Stroke};
 use crate::C64;
 
 // Typography and spacing, in output pixels.
@@ -43,12 +43,14 @@ pub(crate) struct Layout {
     pub(crate) bounds: Bounds,
     pub(crate) x_ticks: (Vec<f64>, usize),
     pub(crate) y_ticks: (Vec<f64>, usize),
+    /// Where a legend [`LegendPosition::Below`] starts (pixels from the top).
+    pub(crate) legend_top: f64,
 }
 
 /// At most this many ticks on an axis `length_px` long; at least 3, so a small panel still
 /// shows a scale.
-fn max_ticks(length_px: f64) -> usize {
-    ((length_px / TICK_SPACING_PX).floor() as usize + 1).max(3)
+fn max_ticks(length_px: f64, spacing_px: f64) -> usize {
+    ((length_px / spacing_px).floor() as usize + 1).max(3)
 }
 
 impl Layout {
@@ -61,8 +63,9 @@ impl Layout {
         // labels: count ticks on a first guess of the plot size, which is close enough.
         let guess_w = 0.8 * width;
         let guess_h = guess_w * b.height() / b.width();
-        let x_ticks = nice_ticks(b.x_min(), b.x_max(), max_ticks(guess_w));
-        let y_ticks = nice_ticks(b.y_min(), b.y_max(), max_ticks(guess_h));
+        let spacing = fig.tick_spacing_px;
+        let x_ticks = nice_ticks(b.x_min(), b.x_max(), max_ticks(guess_w, spacing));
+        let y_ticks = nice_ticks(b.y_min(), b.y_max(), max_ticks(guess_h, spacing));
 
         let label_widths = |(ticks, d): &(Vec<f64>, usize)| -> Vec<f64> {
             ticks
@@ -94,10 +97,15 @@ impl Layout {
         } else {
             AXIS_GAP + AXIS_FONT
         };
-        let bottom = TICK_LEN + TICK_GAP + TICK_FONT + x_desc_h + MARGIN;
+        let mut bottom = TICK_LEN + TICK_GAP + TICK_FONT + x_desc_h + MARGIN;
+        let legend_top = top + plot_h + bottom;
+        if fig.legend_position == LegendPosition::Below && !fig.legend.is_empty() {
+            bottom += super::legend::below_size(&fig.legend, plot_w).1 + MARGIN;
+        }
         Layout {
             width: fig.width_px,
             height: (top + plot_h + bottom).ceil() as u32,
+            legend_top,
             left,
             top,
             plot_w,

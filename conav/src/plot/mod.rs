@@ -54,7 +54,7 @@ pub mod bounds;
 mod clip;
 pub mod error;
 pub mod figure;
-mod font;
+pub(crate) mod font;
 mod grid;
 mod layout;
 mod legend;

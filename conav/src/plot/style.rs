@@ -263,7 +263,7 @@ impl LevelColors {
     }
 }
 
-/// Where the legend box sits inside the plot area.
+/// Where the legend box sits: in a corner inside the plot area, or below the plot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum LegendPosition {
     #[default]
@@ -271,6 +271,9 @@ pub enum LegendPosition {
     UpperLeft,
     LowerRight,
     LowerLeft,
+    /// Under the x-axis label, outside the axes, in as many columns as fit the plot's width:
+    /// it covers nothing and leaves the plot's range alone (the figure grows taller).
+    Below,
 }
 
 /// The symbol drawn before a legend entry's text.
