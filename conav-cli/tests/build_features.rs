@@ -7,18 +7,14 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::process::Command;
 
-/// `package version → feature sets` as `cargo tree` resolves them for the given edge kinds (a
+/// `package version → feature sets` as `cargo tree` resolves them for the given packages
+/// (`--workspace`, or none for the default members `cargo run` builds) and edge kinds (a
 /// package built both as a build-dependency and as a normal one may have two).
-fn resolved_features(edges: &str) -> BTreeMap<String, BTreeSet<String>> {
+fn resolved_features(packages: &[&str], edges: &str) -> BTreeMap<String, BTreeSet<String>> {
     let out = Command::new(env!("CARGO"))
-        .args([
-            "tree",
-            "--workspace",
-            "--offline",
-            "--locked",
-            "--prefix",
-            "none",
-        ])
+        .arg("tree")
+        .args(packages)
+        .args(["--offline", "--locked", "--prefix", "none"])
         .args(["-e", edges, "-f", "{p}|{f}"])
         .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
         .output()
@@ -43,8 +39,10 @@ fn resolved_features(edges: &str) -> BTreeMap<String, BTreeSet<String>> {
 
 #[test]
 fn test_build_reuses_the_release_builds_dependencies() {
-    let normal = resolved_features("normal,build");
-    let with_dev = resolved_features("normal,build,dev");
+    // `cargo run --release -- demo` builds the default members; `cargo test --release
+    // --workspace` builds every member with its dev-dependencies.
+    let normal = resolved_features(&[], "normal,build");
+    let with_dev = resolved_features(&["--workspace"], "normal,build,dev");
     assert!(
         normal.len() > 50,
         "only {} packages resolved: cargo tree's output format changed?",
