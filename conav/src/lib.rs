@@ -18,9 +18,11 @@
 //! * [`sim`] — safe adaptive integration of robot trajectories.
 //! * [`scene`] — scene files (TOML) parsed into validated library types.
 //! * [`plot`] — figures (SVG and PNG).
+//! * [`atlas`] — overlapping conformal charts composed in sequence, for crowded workspaces.
 //! * [`mission`] — a scene's robots run to its goal on one map, with the checks of the result.
 //! * [`figures`] — the paper's figures (workspace, sphere world, first sweep, polar grid).
 
+pub mod atlas;
 pub mod conformal;
 pub mod control;
 pub mod field;

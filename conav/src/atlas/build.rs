@@ -1,0 +1,84 @@
+//! [`Atlas`]: a grid map's free space decomposed, its charts built, and the chart lookup.
+
+use super::AtlasError;
+use super::chart::{Chart, ChartParams, build_charts};
+use super::decompose::{DecomposeParams, Decomposition, decompose};
+use crate::C64;
+use crate::occupancy::{DistanceField, OccupancyGrid, remove_specks};
+use std::time::Instant;
+
+/// Options of [`Atlas::build`].
+#[derive(Clone, Debug, Default)]
+pub struct AtlasParams {
+    pub decompose: DecomposeParams,
+    pub charts: ChartParams,
+}
+
+/// Overlapping conformal charts covering a grid map's free space.
+#[derive(Clone, Debug)]
+pub struct Atlas {
+    /// The map after speck removal (what the decomposition and the charts saw).
+    pub grid: OccupancyGrid,
+    /// Its distance transform.
+    pub field: DistanceField,
+    pub decomposition: Decomposition,
+    pub charts: Vec<Chart>,
+    /// Wall time of the whole build.
+    pub build_seconds: f64,
+}
+
+impl Atlas {
+    /// Decomposes `grid` for a robot of radius `robot_radius` and builds every chart.
+    pub fn build(
+        grid: &OccupancyGrid,
+        robot_radius: f64,
+        params: &AtlasParams,
+    ) -> Result<Atlas, AtlasError> {
+        let t0 = Instant::now();
+        let mut cleaned = grid.clone();
+        remove_specks(&mut cleaned, params.charts.grid.free_space.min_speck_cells);
+        let field = DistanceField::compute(&cleaned);
+        let decomposition = decompose(&field, robot_radius, &params.decompose)?;
+        // One piece: the unmasked map, as today (grid_workspace removes the specks itself).
+        let source = if decomposition.pieces.len() == 1 {
+            grid
+        } else {
+            &cleaned
+        };
+        let charts = build_charts(source, &decomposition, &params.charts)?;
+        Ok(Atlas {
+            grid: cleaned,
+            field,
+            decomposition,
+            charts,
+            build_seconds: t0.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// Whether one chart serves the whole free space.
+    pub fn is_single(&self) -> bool {
+        self.charts.len() == 1
+    }
+
+    /// The charts whose open region holds `z`, with `z`'s clearance in each.
+    pub fn charts_at(&self, z: C64) -> Vec<(usize, f64)> {
+        self.charts
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (i, c.clearance(z)))
+            .filter(|&(_, c)| c > 0.0)
+            .collect()
+    }
+
+    /// The piece of the decomposition holding `z`, or why there is none.
+    pub fn piece_at(&self, what: &str, z: C64) -> Result<usize, AtlasError> {
+        self.decomposition
+            .piece_at(&self.grid, z)
+            .ok_or_else(|| AtlasError::NotInFreeSpace {
+                what: what.to_string(),
+                point: z,
+                clearance: self.field.distance_to_blocked(z),
+                robot_radius: self.decomposition.robot_radius,
+            })
+    }
+}

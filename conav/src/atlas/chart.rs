@@ -1,0 +1,213 @@
+//! Charts: each piece of the decomposition dilated into its neighbours (a vestibule through
+//! every door), its workspace traced by today's grid pipeline on a masked copy of the map, and
+//! its own conformal map — all charts built in parallel.
+//!
+//! Masking: the chart's mask is every free cell within geodesic distance δ of the piece (through
+//! free cells only, so a thin wall is never crossed), δ = r + overlap·s_max + 2·res with s_max
+//! the largest clearance of the piece's doors. Every free cell outside the mask is blocked and
+//! the copy goes through [`grid_workspace`]: the virtual boundaries come out as smooth curves
+//! like every other boundary, and keep the robot radius from the real obstacles and from the
+//! mask's edge, checked the same way. Neighbouring charts therefore overlap in a band about
+//! 2·overlap·s long across each door. A decomposition of one piece is served by one chart built
+//! from the unmasked map: exactly today's path.
+
+use super::AtlasError;
+use super::decompose::{Decomposition, multi_source};
+use crate::C64;
+use crate::conformal::{ConformalMap, KoebeParams, Termination};
+use crate::geometry::Region;
+use crate::occupancy::{Cell, CellIndex, GridParams, OccupancyGrid, grid_workspace};
+use crate::transform::{Location, Transformation};
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// What the build of one chart found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ChartReport {
+    pub termination: Termination,
+    pub sweeps: usize,
+    /// The smallest change per sweep reached.
+    pub best_change: f64,
+    /// Nodes per boundary, outer first.
+    pub nodes: Vec<usize>,
+    /// The piece's aspect and e^{−π·aspect}.
+    pub aspect: f64,
+    pub crowding_estimate: f64,
+    /// Measured crowding: min |T′| over the piece's cells in the chart over |T′(centre)|.
+    pub crowding: f64,
+    /// The clearance the traced boundaries keep from the blocked cells.
+    pub clearance: f64,
+    pub build_seconds: f64,
+}
+
+/// One chart: a region, its map and where it came from.
+#[derive(Clone, Debug)]
+pub struct Chart {
+    /// The piece of the decomposition at its core.
+    pub piece: usize,
+    /// T(center) = 0.
+    pub center: C64,
+    pub map: ConformalMap,
+    pub report: ChartReport,
+}
+
+impl Chart {
+    pub fn region(&self) -> &Region {
+        self.map.region()
+    }
+
+    /// Whether `z` lies in the open chart, and its smallest clearance from the chart's
+    /// boundaries (0 outside).
+    pub fn clearance(&self, z: C64) -> f64 {
+        let region = self.region();
+        if !region.bounding_box().contains(z) || region.locate(z) != Location::Inside {
+            return 0.0;
+        }
+        let mut out = Vec::new();
+        region.clearances(z, &mut out);
+        out.into_iter().fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// Options of the chart builds.
+#[derive(Clone, Debug)]
+pub struct ChartParams {
+    /// Overlap depth through each door, in units of the door's clearance.
+    pub overlap: f64,
+    pub grid: GridParams,
+    pub koebe: KoebeParams,
+}
+
+impl Default for ChartParams {
+    fn default() -> Self {
+        ChartParams {
+            overlap: 1.0,
+            grid: GridParams::default(),
+            koebe: KoebeParams::default(),
+        }
+    }
+}
+
+/// The masked map of chart `i` (every free cell further than δ from piece `i` blocked).
+pub fn chart_grid(
+    grid: &OccupancyGrid,
+    decomposition: &Decomposition,
+    i: usize,
+    overlap: f64,
+) -> OccupancyGrid {
+    let (w, h, res) = (grid.width(), grid.height(), grid.resolution());
+    let s_max = decomposition
+        .doors
+        .iter()
+        .filter(|d| d.a == i || d.b == i)
+        .map(|d| d.clearance)
+        .fold(0.0, f64::max);
+    let delta = (decomposition.robot_radius + overlap * s_max + 2.0 * res) / res;
+    let sources: Vec<usize> = (0..w * h)
+        .filter(|&k| decomposition.labels[k] == Some(i as u32))
+        .collect();
+    let free = |k: usize| !grid.cells()[k].is_blocked();
+    let dist = multi_source(&free, w, h, &sources, delta);
+    let mut masked = grid.clone();
+    for (k, dk) in dist.iter().enumerate() {
+        if free(k) && !dk.is_finite() {
+            masked.set(CellIndex::new(k / w, k % w), Cell::Occupied);
+        }
+    }
+    masked
+}
+
+/// Builds every chart of `decomposition` on `grid` (in parallel).
+pub fn build_charts(
+    grid: &OccupancyGrid,
+    decomposition: &Decomposition,
+    params: &ChartParams,
+) -> Result<Vec<Chart>, AtlasError> {
+    let single = decomposition.pieces.len() == 1;
+    (0..decomposition.pieces.len())
+        .into_par_iter()
+        .map(|i| {
+            let t0 = Instant::now();
+            let piece = &decomposition.pieces[i];
+            let masked;
+            let chart_grid = if single {
+                grid
+            } else {
+                masked = chart_grid(grid, decomposition, i, params.overlap);
+                &masked
+            };
+            let seeds = [(format!("chart {i} centre"), piece.peak)];
+            let space =
+                grid_workspace(chart_grid, decomposition.robot_radius, &seeds, &params.grid)
+                    .map_err(|e| AtlasError::ChartWorkspace {
+                        chart: i,
+                        message: e.to_string(),
+                    })?;
+            let region = space
+                .region("chart contour")
+                .map_err(|e| AtlasError::ChartWorkspace {
+                    chart: i,
+                    message: e.to_string(),
+                })?;
+            let center = if region.locate(piece.peak) == Location::Inside {
+                piece.peak
+            } else {
+                region.default_center()
+            };
+            let map = ConformalMap::compute(&region, Some(center), &params.koebe, &mut |_| {})
+                .map_err(|e| AtlasError::ChartMap {
+                    chart: i,
+                    message: e.to_string(),
+                })?;
+            let crowding = measured_crowding(grid, decomposition, i, &map, center);
+            let r = map.report();
+            let report = ChartReport {
+                termination: r.termination,
+                sweeps: r.sweeps,
+                best_change: r.best_change(),
+                nodes: r.nodes.clone(),
+                aspect: piece.aspect,
+                crowding_estimate: piece.crowding_estimate(),
+                crowding,
+                clearance: space.clearance,
+                build_seconds: t0.elapsed().as_secs_f64(),
+            };
+            Ok(Chart {
+                piece: i,
+                center,
+                map,
+                report,
+            })
+        })
+        .collect()
+}
+
+/// Samples of piece `i`'s cells at most this many.
+const CROWDING_SAMPLES: usize = 2000;
+
+/// min |T′| over (a sample of) piece `i`'s cells inside the chart, over |T′(centre)|.
+fn measured_crowding(
+    grid: &OccupancyGrid,
+    decomposition: &Decomposition,
+    i: usize,
+    map: &ConformalMap,
+    center: C64,
+) -> f64 {
+    let w = grid.width();
+    let cells: Vec<usize> = (0..decomposition.labels.len())
+        .filter(|&k| decomposition.labels[k] == Some(i as u32))
+        .collect();
+    let stride = cells.len().div_ceil(CROWDING_SAMPLES).max(1);
+    let Ok(at_center) = map.eval(center) else {
+        return f64::NAN;
+    };
+    cells
+        .iter()
+        .step_by(stride)
+        .filter_map(|&k| {
+            map.eval(grid.cell_center(CellIndex::new(k / w, k % w)))
+                .ok()
+        })
+        .map(|v| v.dw.norm() / at_center.dw.norm())
+        .fold(f64::INFINITY, f64::min)
+}

@@ -1,0 +1,409 @@
+//! The free space of a grid map cut into cells whose conformal maps are uncrowded: at its
+//! narrow places (doors, necks) and across long channels.
+//!
+//! The criterion, measured on the clearance field d (the exact distance transform,
+//! [`DistanceField`]) of the cells the robot's centre may occupy (conservative clearance above
+//! the robot radius r):
+//!
+//! 1. **Narrow places** — a watershed of d from its maxima: cells are added in decreasing d;
+//!    a cell that touches two basins is a saddle of d between them, and the basins are merged
+//!    unless the saddle value is below `neck_ratio` × the smaller of the two basins' peak
+//!    values (a door half as wide as the smaller room's inscribed disk, by default). Saddles
+//!    of noise (a small bump of d) are above that ratio, so they merge; of the two passages
+//!    around an obstacle the wider one is met first, so a loop round a pillar stays one basin.
+//! 2. **Long channels** — a basin's aspect is its geodesic diameter (two Dijkstra sweeps over
+//!    its cells, chamfer weights 1 and √2) over its width 2·max d. A conformal map crowds like
+//!    e^{−π·aspect} along a channel (NAVIGATION-NOTES.md §1), so a basin with aspect above
+//!    `max_aspect` is cut across its length into ⌈aspect / max_aspect⌉ bands of equal
+//!    geodesic distance from one end; each connected part of a band is a cell.
+//!
+//! Each cell's [`Piece::aspect`] and the estimate e^{−π·aspect} are reported; doors between
+//! cells are the adjacent cell pairs with the highest saddle ([`Door`]). A workspace with one
+//! cell is served by one chart.
+
+use super::AtlasError;
+use crate::C64;
+use crate::occupancy::{CellIndex, DistanceField, OccupancyGrid};
+use std::cmp::Ordering;
+use std::collections::{BinaryHeap, HashMap};
+use std::f64::consts::{FRAC_1_SQRT_2, SQRT_2};
+
+/// Options of [`decompose`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DecomposeParams {
+    /// Basins meeting at a saddle below this fraction of the smaller peak clearance stay apart.
+    pub neck_ratio: f64,
+    /// Basins longer than this many widths are cut across.
+    pub max_aspect: f64,
+}
+
+impl Default for DecomposeParams {
+    fn default() -> Self {
+        DecomposeParams {
+            neck_ratio: 0.5,
+            max_aspect: 3.0,
+        }
+    }
+}
+
+/// One cell of the decomposition.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Piece {
+    /// The cell of largest clearance (the chart's map centre).
+    pub peak: C64,
+    /// d at the peak.
+    pub peak_clearance: f64,
+    /// Grid cells in the piece.
+    pub cells: usize,
+    /// Geodesic diameter over 2·peak clearance.
+    pub aspect: f64,
+}
+
+impl Piece {
+    /// The crowding estimate e^{−π·aspect}.
+    pub fn crowding_estimate(&self) -> f64 {
+        (-std::f64::consts::PI * self.aspect).exp()
+    }
+}
+
+/// Where two pieces meet: the adjacent cell pair of highest clearance.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Door {
+    pub a: usize,
+    pub b: usize,
+    /// The midpoint of the two cell centres.
+    pub midpoint: C64,
+    /// d there (half the width of the passage between the walls).
+    pub clearance: f64,
+}
+
+/// The pieces of a grid map's free space.
+#[derive(Clone, Debug)]
+pub struct Decomposition {
+    /// Piece of every grid cell (`row·width + col`), `None` where the robot cannot be.
+    pub labels: Vec<Option<u32>>,
+    pub pieces: Vec<Piece>,
+    pub doors: Vec<Door>,
+    pub robot_radius: f64,
+}
+
+impl Decomposition {
+    /// The piece holding world point `p`, if its cell is one the robot may occupy.
+    pub fn piece_at(&self, grid: &OccupancyGrid, p: C64) -> Option<usize> {
+        let c = grid.cell_at(p)?;
+        self.labels[c.row * grid.width() + c.col].map(|l| l as usize)
+    }
+}
+
+/// Decomposes the free space of `field`'s grid for a robot of radius `robot_radius`.
+pub fn decompose(
+    field: &DistanceField,
+    robot_radius: f64,
+    params: &DecomposeParams,
+) -> Result<Decomposition, AtlasError> {
+    let check = |name, value: f64, ok: bool, expected| {
+        if ok {
+            Ok(())
+        } else {
+            Err(AtlasError::InvalidParameter {
+                name,
+                value,
+                expected,
+            })
+        }
+    };
+    check(
+        "robot_radius",
+        robot_radius,
+        robot_radius >= 0.0 && robot_radius.is_finite(),
+        "must be finite and ≥ 0",
+    )?;
+    let nr = params.neck_ratio;
+    check("neck_ratio", nr, nr > 0.0 && nr < 1.0, "must lie in (0, 1)")?;
+    let ma = params.max_aspect;
+    check("max_aspect", ma, ma >= 1.0 && ma.is_finite(), "must be ≥ 1")?;
+    let grid = field.grid();
+    let (w, h, res) = (grid.width(), grid.height(), grid.resolution());
+    let d: Vec<f64> = (0..w * h)
+        .map(|k| field.center_distance(CellIndex::new(k / w, k % w)))
+        .collect();
+    let feasible: Vec<bool> = d
+        .iter()
+        .map(|&v| v - FRAC_1_SQRT_2 * res > robot_radius)
+        .collect();
+    if !feasible.iter().any(|&f| f) {
+        return Err(AtlasError::NoFreeSpace { robot_radius });
+    }
+    let basins = watershed(&d, &feasible, w, h, nr);
+    let (labels, count) = split_channels(&d, &basins, w, h, ma, res);
+    let mut pieces = vec![
+        Piece {
+            peak: C64::new(0.0, 0.0),
+            peak_clearance: f64::NEG_INFINITY,
+            cells: 0,
+            aspect: 0.0,
+        };
+        count
+    ];
+    for (k, l) in labels.iter().enumerate() {
+        if let Some(l) = *l {
+            let p = &mut pieces[l as usize];
+            p.cells += 1;
+            if d[k] > p.peak_clearance {
+                p.peak_clearance = d[k];
+                p.peak = grid.cell_center(CellIndex::new(k / w, k % w));
+            }
+        }
+    }
+    for (i, p) in pieces.iter_mut().enumerate() {
+        let members = |k: usize| labels[k] == Some(i as u32);
+        p.aspect = geodesic_diameter(&members, w, h, &labels, i) * res / (2.0 * p.peak_clearance);
+    }
+    let doors = doors(grid, &d, &labels);
+    Ok(Decomposition {
+        labels,
+        pieces,
+        doors,
+        robot_radius,
+    })
+}
+
+/// Basin index of every feasible cell (step 1 of the module doc).
+fn watershed(d: &[f64], feasible: &[bool], w: usize, h: usize, ratio: f64) -> Vec<Option<u32>> {
+    let mut order: Vec<usize> = (0..w * h).filter(|&k| feasible[k]).collect();
+    order.sort_by(|&a, &b| d[b].total_cmp(&d[a]).then(a.cmp(&b)));
+    let mut label: Vec<Option<u32>> = vec![None; w * h];
+    let mut parent: Vec<u32> = Vec::new();
+    let mut peak: Vec<f64> = Vec::new();
+    fn find(parent: &mut [u32], mut x: u32) -> u32 {
+        while parent[x as usize] != x {
+            parent[x as usize] = parent[parent[x as usize] as usize];
+            x = parent[x as usize];
+        }
+        x
+    }
+    let mut roots: Vec<u32> = Vec::with_capacity(8);
+    for &k in &order {
+        roots.clear();
+        for n in neighbours(k, w, h) {
+            if let Some(l) = label[n] {
+                let r = find(&mut parent, l);
+                if !roots.contains(&r) {
+                    roots.push(r);
+                }
+            }
+        }
+        let Some(&best) = roots
+            .iter()
+            .max_by(|&&a, &&b| peak[a as usize].total_cmp(&peak[b as usize]))
+        else {
+            label[k] = Some(parent.len() as u32);
+            parent.push(parent.len() as u32);
+            peak.push(d[k]);
+            continue;
+        };
+        label[k] = Some(best);
+        for &o in &roots {
+            if o != best && d[k] >= ratio * peak[best as usize].min(peak[o as usize]) {
+                parent[o as usize] = best;
+            }
+        }
+    }
+    let mut compact: HashMap<u32, u32> = HashMap::new();
+    label
+        .into_iter()
+        .map(|l| {
+            l.map(|l| {
+                let r = find(&mut parent, l);
+                let next = compact.len() as u32;
+                *compact.entry(r).or_insert(next)
+            })
+        })
+        .collect()
+}
+
+/// Basins cut across their length where too long (step 2); returns labels and their count.
+fn split_channels(
+    d: &[f64],
+    basins: &[Option<u32>],
+    w: usize,
+    h: usize,
+    max_aspect: f64,
+    res: f64,
+) -> (Vec<Option<u32>>, usize) {
+    let count = basins.iter().flatten().map(|&b| b + 1).max().unwrap_or(0) as usize;
+    // (basin, band) of every cell, then connected components of equal (basin, band).
+    let mut band: Vec<u32> = vec![0; w * h];
+    for b in 0..count {
+        let members = |k: usize| basins[k] == Some(b as u32);
+        let Some(start) = (0..w * h).find(|&k| members(k)) else {
+            continue;
+        };
+        let peak = (0..w * h)
+            .filter(|&k| members(k))
+            .map(|k| d[k])
+            .fold(0.0, f64::max);
+        let (far, _) = farthest(&members, w, h, start);
+        let dist = dijkstra(&members, w, h, far);
+        let length = dist
+            .iter()
+            .copied()
+            .filter(|v| v.is_finite())
+            .fold(0.0, f64::max);
+        let aspect = length * res / (2.0 * peak);
+        if aspect > max_aspect {
+            let bands = (aspect / max_aspect).ceil();
+            for k in 0..w * h {
+                if members(k) && dist[k].is_finite() {
+                    band[k] = ((dist[k] / length * bands).floor()).min(bands - 1.0) as u32;
+                }
+            }
+        }
+    }
+    let mut labels: Vec<Option<u32>> = vec![None; w * h];
+    let mut next = 0u32;
+    let mut stack = Vec::new();
+    for s in 0..w * h {
+        if basins[s].is_none() || labels[s].is_some() {
+            continue;
+        }
+        labels[s] = Some(next);
+        stack.push(s);
+        while let Some(k) = stack.pop() {
+            for n in neighbours(k, w, h) {
+                if labels[n].is_none() && basins[n] == basins[s] && band[n] == band[s] {
+                    labels[n] = Some(next);
+                    stack.push(n);
+                }
+            }
+        }
+        next += 1;
+    }
+    (labels, next as usize)
+}
+
+/// The geodesic diameter (in cells) of piece `i` by two sweeps.
+fn geodesic_diameter(
+    members: &dyn Fn(usize) -> bool,
+    w: usize,
+    h: usize,
+    labels: &[Option<u32>],
+    i: usize,
+) -> f64 {
+    let Some(start) = labels.iter().position(|&l| l == Some(i as u32)) else {
+        return 0.0;
+    };
+    let (a, _) = farthest(members, w, h, start);
+    farthest(members, w, h, a).1
+}
+
+fn farthest(members: &dyn Fn(usize) -> bool, w: usize, h: usize, from: usize) -> (usize, f64) {
+    let dist = dijkstra(members, w, h, from);
+    dist.iter()
+        .enumerate()
+        .filter(|(_, v)| v.is_finite())
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .map(|(k, &v)| (k, v))
+        .unwrap_or((from, 0.0))
+}
+
+/// Chamfer distances (cells) from `from` through the cells where `members` holds.
+pub(super) fn dijkstra(
+    members: &dyn Fn(usize) -> bool,
+    w: usize,
+    h: usize,
+    from: usize,
+) -> Vec<f64> {
+    multi_source(members, w, h, &[from], f64::INFINITY)
+}
+
+/// Chamfer distances (cells) from the nearest of `sources`, up to `limit` (∞ beyond).
+pub(super) fn multi_source(
+    members: &dyn Fn(usize) -> bool,
+    w: usize,
+    h: usize,
+    sources: &[usize],
+    limit: f64,
+) -> Vec<f64> {
+    #[derive(PartialEq)]
+    struct Item(f64, usize);
+    impl Eq for Item {}
+    impl PartialOrd for Item {
+        fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+            Some(self.cmp(o))
+        }
+    }
+    impl Ord for Item {
+        fn cmp(&self, o: &Self) -> Ordering {
+            o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
+        }
+    }
+    let mut dist = vec![f64::INFINITY; w * h];
+    let mut heap = BinaryHeap::new();
+    for &s in sources {
+        dist[s] = 0.0;
+        heap.push(Item(0.0, s));
+    }
+    while let Some(Item(dk, k)) = heap.pop() {
+        if dk > dist[k] {
+            continue;
+        }
+        let (r, c) = (k / w, k % w);
+        for n in neighbours(k, w, h) {
+            if !members(n) {
+                continue;
+            }
+            let diagonal = n / w != r && n % w != c;
+            let nd = dk + if diagonal { SQRT_2 } else { 1.0 };
+            if nd < dist[n] && nd <= limit {
+                dist[n] = nd;
+                heap.push(Item(nd, n));
+            }
+        }
+    }
+    dist
+}
+
+/// The 8 neighbours of cell `k` inside the grid.
+pub(super) fn neighbours(k: usize, w: usize, h: usize) -> impl Iterator<Item = usize> {
+    let (r, c) = ((k / w) as isize, (k % w) as isize);
+    (-1isize..=1)
+        .flat_map(move |dr| (-1isize..=1).map(move |dc| (r + dr, c + dc)))
+        .filter(move |&(rr, cc)| {
+            (rr, cc) != (r, c) && rr >= 0 && cc >= 0 && rr < h as isize && cc < w as isize
+        })
+        .map(move |(rr, cc)| rr as usize * w + cc as usize)
+}
+
+/// The highest saddle between every pair of adjacent pieces.
+fn doors(grid: &OccupancyGrid, d: &[f64], labels: &[Option<u32>]) -> Vec<Door> {
+    let (w, h) = (grid.width(), grid.height());
+    let mut best: HashMap<(u32, u32), (f64, usize, usize)> = HashMap::new();
+    for k in 0..w * h {
+        let Some(a) = labels[k] else { continue };
+        for n in neighbours(k, w, h) {
+            let Some(b) = labels[n] else { continue };
+            if a < b {
+                let v = d[k].min(d[n]);
+                let e = best.entry((a, b)).or_insert((v, k, n));
+                if v > e.0 {
+                    *e = (v, k, n);
+                }
+            }
+        }
+    }
+    let mut doors: Vec<Door> = best
+        .into_iter()
+        .map(|((a, b), (v, k, n))| {
+            let at = |k: usize| grid.cell_center(CellIndex::new(k / w, k % w));
+            Door {
+                a: a as usize,
+                b: b as usize,
+                midpoint: 0.5 * (at(k) + at(n)),
+                clearance: v,
+            }
+        })
+        .collect();
+    doors.sort_by_key(|x| (x.a, x.b));
+    doors
+}

@@ -1,0 +1,234 @@
+//! Plans on an atlas: the chart graph (an edge per door, where two charts overlap), the
+//! shortest route by distance through the door midpoints, and per hand-over a local goal deep
+//! in the overlap with a switching ball inside both charts.
+//!
+//! Route search: Dijkstra over directed door crossings (door u entered into chart q), from
+//! every chart that holds the start (cost |start − midpoint|) to every chart that holds the
+//! goal (plus |midpoint − goal|). The route is then advanced to the last of its charts that
+//! holds the start: a start in two charts takes the one further along its route.
+//!
+//! Local goal of the hand-over from chart p to chart q: the point of the overlap, among the
+//! cell centres within two door clearances of the door's midpoint, that maximises
+//! c(z) = min(clearance in p, clearance in q). The switching ball has radius c/2 about it, so
+//! it lies in the interior of both charts with margin c/2.
+
+use super::AtlasError;
+use super::build::Atlas;
+use crate::C64;
+use crate::occupancy::CellIndex;
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+/// One stage of a route: follow `chart`'s navigation function to `goal`; hand over to the
+/// next stage inside the ball of radius `ball` about it (0 for the last stage: the real goal).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stage {
+    pub chart: usize,
+    pub goal: C64,
+    pub ball: f64,
+    /// The door crossed at the end of this stage.
+    pub door: Option<usize>,
+}
+
+/// A plan from a start to a goal.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Route {
+    pub start: C64,
+    pub goal: C64,
+    pub stages: Vec<Stage>,
+    /// Length of the polyline start → door midpoints → goal.
+    pub length: f64,
+}
+
+impl Route {
+    /// The charts in order.
+    pub fn charts(&self) -> Vec<usize> {
+        self.stages.iter().map(|s| s.chart).collect()
+    }
+    /// Hand-overs planned.
+    pub fn switches(&self) -> usize {
+        self.stages.len() - 1
+    }
+}
+
+impl Atlas {
+    /// The route from `start` to `goal` (see the module doc).
+    pub fn route(&self, start: C64, goal: C64) -> Result<Route, AtlasError> {
+        let in_charts = |what: &str, z: C64| {
+            let found: Vec<usize> = self.charts_at(z).into_iter().map(|(i, _)| i).collect();
+            if found.is_empty() {
+                Err(AtlasError::NotInFreeSpace {
+                    what: what.to_string(),
+                    point: z,
+                    clearance: self.field.distance_to_blocked(z),
+                    robot_radius: self.decomposition.robot_radius,
+                })
+            } else {
+                Ok(found)
+            }
+        };
+        let starts = in_charts("the start", start)?;
+        let goals = in_charts("the goal", goal)?;
+        let pieces: Vec<usize> = self.charts.iter().map(|c| c.piece).collect();
+        let doors = &self.decomposition.doors;
+        let chart_of = |piece: usize| pieces.iter().position(|&p| p == piece);
+        // Direct: one chart holds both.
+        if let Some(&c) = starts.iter().find(|c| goals.contains(c)) {
+            return Ok(Route {
+                start,
+                goal,
+                stages: vec![Stage {
+                    chart: c,
+                    goal,
+                    ball: 0.0,
+                    door: None,
+                }],
+                length: (goal - start).norm(),
+            });
+        }
+        // States: (door, chart entered); 2 per door.
+        let n = 2 * doors.len();
+        let entered = |s: usize| {
+            let d = &doors[s / 2];
+            chart_of(if s.is_multiple_of(2) { d.b } else { d.a })
+        };
+        let left = |s: usize| {
+            let d = &doors[s / 2];
+            chart_of(if s.is_multiple_of(2) { d.a } else { d.b })
+        };
+        let mut cost = vec![f64::INFINITY; n];
+        let mut prev = vec![usize::MAX; n];
+        let mut heap = BinaryHeap::new();
+        for s in 0..n {
+            if let Some(c) = left(s)
+                && starts.contains(&c)
+            {
+                cost[s] = (doors[s / 2].midpoint - start).norm();
+                heap.push(Item(cost[s], s));
+            }
+        }
+        let mut best: Option<(f64, usize)> = None;
+        while let Some(Item(cs, s)) = heap.pop() {
+            if cs > cost[s] {
+                continue;
+            }
+            let here = entered(s);
+            if let Some(c) = here
+                && goals.contains(&c)
+            {
+                let total = cs + (goal - doors[s / 2].midpoint).norm();
+                if best.is_none_or(|(b, _)| total < b) {
+                    best = Some((total, s));
+                }
+            }
+            for t in 0..n {
+                if t / 2 != s / 2 && left(t) == here && here.is_some() {
+                    let ct = cs + (doors[t / 2].midpoint - doors[s / 2].midpoint).norm();
+                    if ct < cost[t] {
+                        cost[t] = ct;
+                        prev[t] = s;
+                        heap.push(Item(ct, t));
+                    }
+                }
+            }
+        }
+        let Some((length, last)) = best else {
+            return Err(AtlasError::NoRoute {
+                from: format!(
+                    "the start ({}, {}) (chart {})",
+                    start.re, start.im, starts[0]
+                ),
+                to: format!("the goal ({}, {}) (chart {})", goal.re, goal.im, goals[0]),
+            });
+        };
+        let mut crossings = vec![last];
+        while prev[*crossings.last().unwrap()] != usize::MAX {
+            crossings.push(prev[*crossings.last().unwrap()]);
+        }
+        crossings.reverse();
+        let mut stages = Vec::with_capacity(crossings.len() + 1);
+        for &s in &crossings {
+            let (p, q) = (left(s).unwrap(), entered(s).unwrap());
+            let (at, ball) = self.hand_over(p, q, s / 2)?;
+            stages.push(Stage {
+                chart: p,
+                goal: at,
+                ball,
+                door: Some(s / 2),
+            });
+        }
+        stages.push(Stage {
+            chart: entered(last).unwrap(),
+            goal,
+            ball: 0.0,
+            door: None,
+        });
+        // Advance to the furthest chart of the route that holds the start.
+        let first = stages
+            .iter()
+            .rposition(|s| starts.contains(&s.chart))
+            .unwrap_or(0);
+        stages.drain(..first);
+        Ok(Route {
+            start,
+            goal,
+            stages,
+            length,
+        })
+    }
+
+    /// The local goal and switching-ball radius of the hand-over from chart `p` to chart `q`
+    /// through door `door`.
+    fn hand_over(&self, p: usize, q: usize, door: usize) -> Result<(C64, f64), AtlasError> {
+        let d = &self.decomposition.doors[door];
+        let grid = &self.grid;
+        let res = grid.resolution();
+        let reach = (2.0 * d.clearance).max(4.0 * res);
+        let m = grid.to_grid(d.midpoint);
+        let span = (reach / res).ceil() as isize;
+        let (mut best, mut at) = (0.0f64, d.midpoint);
+        for dr in -span..=span {
+            for dc in -span..=span {
+                let (row, col) = (m.im.floor() as isize + dr, m.re.floor() as isize + dc);
+                if row < 0
+                    || col < 0
+                    || row >= grid.height() as isize
+                    || col >= grid.width() as isize
+                {
+                    continue;
+                }
+                let z = grid.cell_center(CellIndex::new(row as usize, col as usize));
+                if (z - d.midpoint).norm() > reach {
+                    continue;
+                }
+                let c = self.charts[p].clearance(z).min(self.charts[q].clearance(z));
+                if c > best {
+                    (best, at) = (c, z);
+                }
+            }
+        }
+        if best < 0.5 * res {
+            return Err(AtlasError::ShallowOverlap {
+                a: p,
+                b: q,
+                door: d.midpoint,
+                depth: best,
+            });
+        }
+        Ok((at, 0.5 * best))
+    }
+}
+
+#[derive(PartialEq)]
+struct Item(f64, usize);
+impl Eq for Item {}
+impl PartialOrd for Item {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Item {
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
+    }
+}
