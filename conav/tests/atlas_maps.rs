@@ -1,4 +1,4 @@
-//! Atlases on real map_server maps from `../shared/maps/` (not shipped: ignored by default, run
+//! Atlases on real map_server maps from `../shared/maps/` (or `$CONAV_MAPS`) (not shipped: ignored by default, run
 //! with `cargo test --release -p conav --test atlas_maps -- --ignored --nocapture`). Each prints
 //! the charts (sweeps, accuracy, nodes, crowding), the build time and every robot's outcome.
 
@@ -7,12 +7,18 @@ use conav::atlas::{Atlas, AtlasParams, AtlasRunParams};
 use conav::scene::load_occupancy_map;
 use std::path::PathBuf;
 
+/// `$CONAV_MAPS/<name>/map.yaml`, else the shared maps next to the repository (or its worktree).
 fn map(name: &str) -> Option<PathBuf> {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../shared/maps")
-        .join(name)
-        .join("map.yaml");
-    p.exists().then_some(p)
+    let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    std::env::var_os("CONAV_MAPS")
+        .map(PathBuf::from)
+        .into_iter()
+        .chain([
+            here.join("../../shared/maps"),
+            here.join("../../../shared/maps"),
+        ])
+        .map(|dir| dir.join(name).join("map.yaml"))
+        .find(|p| p.exists())
 }
 
 fn try_map(name: &str, radius: f64, goal: C64, starts: &[C64]) -> usize {
@@ -20,7 +26,23 @@ fn try_map(name: &str, radius: f64, goal: C64, starts: &[C64]) -> usize {
         eprintln!("{name}: not found, skipped");
         return 0;
     };
-    let grid = load_occupancy_map(&path).unwrap();
+    try_grid(
+        name,
+        &load_occupancy_map(&path).unwrap(),
+        radius,
+        goal,
+        starts,
+    )
+}
+
+fn try_grid(
+    name: &str,
+    grid: &conav::occupancy::OccupancyGrid,
+    radius: f64,
+    goal: C64,
+    starts: &[C64],
+) -> usize {
+    let grid = grid.clone();
     let atlas = match Atlas::build(&grid, radius, &AtlasParams::default()) {
         Ok(a) => a,
         Err(e) => {
@@ -36,6 +58,9 @@ fn try_map(name: &str, radius: f64, goal: C64, starts: &[C64]) -> usize {
         atlas.decomposition.doors.len(),
         atlas.build_seconds
     );
+    for e in &atlas.failed {
+        eprintln!("  not built: {e}");
+    }
     for c in &atlas.charts {
         let r = &c.report;
         eprintln!(
@@ -109,4 +134,22 @@ fn aws_small_house() {
         p(1.0, 0.5),
         &[p(-8.0, -3.0), p(8.0, -1.0), p(-1.5, 4.8), p(-1.0, -4.5)],
     );
+}
+
+#[test]
+#[ignore]
+fn hospital_wing() {
+    let p = C64::new;
+    let starts = [
+        p(3.5, 10.0),
+        p(24.5, 10.0),
+        p(27.0, 6.0),
+        p(1.0, 6.0),
+        p(24.0, 2.0),
+    ];
+    let grid = conav::atlas::samples::hospital_wing();
+    // Measured, not asserted: on 2026-12-18 five of its 13 charts fail in the conformal
+    // engine (see the report in the atlas commit), so no robot has a route yet.
+    let arrived = try_grid("hospital wing", &grid, 0.2, p(10.5, 2.5), &starts);
+    eprintln!("hospital wing: {arrived} of {} arrived", starts.len());
 }

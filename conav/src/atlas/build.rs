@@ -22,7 +22,10 @@ pub struct Atlas {
     /// Its distance transform.
     pub field: DistanceField,
     pub decomposition: Decomposition,
+    /// The charts built, in piece order ([`Chart::piece`]).
     pub charts: Vec<Chart>,
+    /// The pieces whose chart could not be built, and why (never on a route).
+    pub failed: Vec<AtlasError>,
     /// Wall time of the whole build.
     pub build_seconds: f64,
 }
@@ -45,12 +48,22 @@ impl Atlas {
         } else {
             &cleaned
         };
-        let charts = build_charts(source, &decomposition, &params.charts)?;
+        let (mut charts, mut failed) = (Vec::new(), Vec::new());
+        for built in build_charts(source, &decomposition, &params.charts) {
+            match built {
+                Ok(chart) => charts.push(chart),
+                Err(error) => failed.push(error),
+            }
+        }
+        if charts.is_empty() {
+            return Err(failed.swap_remove(0));
+        }
         Ok(Atlas {
             grid: cleaned,
             field,
             decomposition,
             charts,
+            failed,
             build_seconds: t0.elapsed().as_secs_f64(),
         })
     }

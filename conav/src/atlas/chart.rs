@@ -117,18 +117,32 @@ pub fn chart_grid(
     masked
 }
 
-/// Builds every chart of `decomposition` on `grid` (in parallel).
+/// Builds every chart of `decomposition` on `grid` (in parallel), each one's result in piece
+/// order.
 pub fn build_charts(
     grid: &OccupancyGrid,
     decomposition: &Decomposition,
     params: &ChartParams,
-) -> Result<Vec<Chart>, AtlasError> {
+) -> Vec<Result<Chart, AtlasError>> {
     let single = decomposition.pieces.len() == 1;
+    let res = grid.resolution();
     (0..decomposition.pieces.len())
         .into_par_iter()
         .map(|i| {
             let t0 = Instant::now();
             let piece = &decomposition.pieces[i];
+            // The trace is at level r + res/2: a piece whose best cell is not clearly above
+            // it holds no robot position worth a chart.
+            let peak = piece.peak_clearance - std::f64::consts::FRAC_1_SQRT_2 * res;
+            if !single && peak < decomposition.robot_radius + res {
+                return Err(AtlasError::ChartWorkspace {
+                    chart: i,
+                    message: format!(
+                        "too small for the robot: clearance {peak:.3} at its best cell ({:.3}, {:.3})",
+                        piece.peak.re, piece.peak.im
+                    ),
+                });
+            }
             let masked;
             let chart_grid = if single {
                 grid

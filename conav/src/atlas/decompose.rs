@@ -6,11 +6,14 @@
 //! the robot radius r):
 //!
 //! 1. **Narrow places** — a watershed of d from its maxima: cells are added in decreasing d;
-//!    a cell that touches two basins is a saddle of d between them, and the basins are merged
-//!    unless the saddle value is below `neck_ratio` × the smaller of the two basins' peak
-//!    values (a door half as wide as the smaller room's inscribed disk, by default). Saddles
-//!    of noise (a small bump of d) are above that ratio, so they merge; of the two passages
-//!    around an obstacle the wider one is met first, so a loop round a pillar stays one basin.
+//!    a cell that touches two basins is a saddle s of d between them. With p₋ ≤ p₊ the two
+//!    basins' peak values, they merge if s ≥ [`SHALLOW`]·p₋ (the smaller basin is a bump of d,
+//!    noise) or if s ≥ `neck_ratio`·p₋ and s ≥ `door_ratio`·p₊ (the passage is wide against
+//!    both sides); otherwise the saddle is a door and the basins stay apart. Defaults 0.5 and
+//!    0.3: a door less than half as wide as the smaller side, or less than 0.3 times the larger
+//!    side's inscribed diameter (a room off a corridor barely wider than its door). Of the two
+//!    passages around an obstacle the wider one is met first, so a loop round a pillar stays
+//!    one basin.
 //! 2. **Long channels** — a basin's aspect is its geodesic diameter (two Dijkstra sweeps over
 //!    its cells, chamfer weights 1 and √2) over its width 2·max d. A conformal map crowds like
 //!    e^{−π·aspect} along a channel (NAVIGATION-NOTES.md §1), so a basin with aspect above
@@ -33,14 +36,22 @@ use std::f64::consts::{FRAC_1_SQRT_2, SQRT_2};
 pub struct DecomposeParams {
     /// Basins meeting at a saddle below this fraction of the smaller peak clearance stay apart.
     pub neck_ratio: f64,
+    /// Basins meeting at a saddle below this fraction of the larger peak clearance stay apart
+    /// (a door narrow against the room behind it, even off a narrow corridor).
+    pub door_ratio: f64,
     /// Basins longer than this many widths are cut across.
     pub max_aspect: f64,
 }
+
+/// Basins meeting at a saddle above this fraction of the smaller peak always merge: the smaller
+/// one is a bump of the clearance field, not a room.
+pub const SHALLOW: f64 = 0.8;
 
 impl Default for DecomposeParams {
     fn default() -> Self {
         DecomposeParams {
             neck_ratio: 0.5,
+            door_ratio: 0.3,
             max_aspect: 3.0,
         }
     }
@@ -120,6 +131,13 @@ pub fn decompose(
     )?;
     let nr = params.neck_ratio;
     check("neck_ratio", nr, nr > 0.0 && nr < 1.0, "must lie in (0, 1)")?;
+    let dr = params.door_ratio;
+    check(
+        "door_ratio",
+        dr,
+        (0.0..1.0).contains(&dr),
+        "must lie in [0, 1)",
+    )?;
     let ma = params.max_aspect;
     check("max_aspect", ma, ma >= 1.0 && ma.is_finite(), "must be ≥ 1")?;
     let grid = field.grid();
@@ -134,7 +152,7 @@ pub fn decompose(
     if !feasible.iter().any(|&f| f) {
         return Err(AtlasError::NoFreeSpace { robot_radius });
     }
-    let basins = watershed(&d, &feasible, w, h, nr);
+    let basins = watershed(&d, &feasible, w, h, nr, params.door_ratio);
     let (labels, count) = split_channels(&d, &basins, w, h, ma, res);
     let mut pieces = vec![
         Piece {
@@ -169,7 +187,14 @@ pub fn decompose(
 }
 
 /// Basin index of every feasible cell (step 1 of the module doc).
-fn watershed(d: &[f64], feasible: &[bool], w: usize, h: usize, ratio: f64) -> Vec<Option<u32>> {
+fn watershed(
+    d: &[f64],
+    feasible: &[bool],
+    w: usize,
+    h: usize,
+    ratio: f64,
+    door_ratio: f64,
+) -> Vec<Option<u32>> {
     let mut order: Vec<usize> = (0..w * h).filter(|&k| feasible[k]).collect();
     order.sort_by(|&a, &b| d[b].total_cmp(&d[a]).then(a.cmp(&b)));
     let mut label: Vec<Option<u32>> = vec![None; w * h];
@@ -204,7 +229,13 @@ fn watershed(d: &[f64], feasible: &[bool], w: usize, h: usize, ratio: f64) -> Ve
         };
         label[k] = Some(best);
         for &o in &roots {
-            if o != best && d[k] >= ratio * peak[best as usize].min(peak[o as usize]) {
+            let (lo, hi) = (
+                peak[best as usize].min(peak[o as usize]),
+                peak[o as usize].max(peak[best as usize]),
+            );
+            // Shallow (noise, a bump of d) or wide relative to both sides: one basin.
+            let merge = d[k] >= SHALLOW * lo || (d[k] >= ratio * lo && d[k] >= door_ratio * hi);
+            if o != best && merge {
                 parent[o as usize] = best;
             }
         }

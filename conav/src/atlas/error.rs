@@ -26,14 +26,29 @@ pub enum AtlasError {
         clearance: f64,
         robot_radius: f64,
     },
+    #[error(
+        "{what} ({x}, {y}) lies in piece {piece}, whose chart could not be built: {reason}",
+        x = .point.re, y = .point.im
+    )]
+    ChartMissing {
+        what: String,
+        point: C64,
+        piece: usize,
+        reason: String,
+    },
     #[error("chart {chart}: its workspace could not be traced: {message}")]
     ChartWorkspace { chart: usize, message: String },
     #[error("chart {chart}: its conformal map could not be built: {message}")]
     ChartMap { chart: usize, message: String },
     #[error(
-        "no route from {from} to {to}: they lie in parts of the free space that no door of width above the robot's diameter connects"
+        "no route from {from} to {to}: they lie in parts of the free space that no door of width above the robot's diameter connects{note}"
     )]
-    NoRoute { from: String, to: String },
+    NoRoute {
+        from: String,
+        to: String,
+        /// Empty, or why some charts are missing.
+        note: String,
+    },
     #[error(
         "charts {a} and {b} do not overlap deeply enough at their door near ({x:.3}, {y:.3}) (depth {depth:.3e}): the door is too narrow for the robot",
         x = .door.re, y = .door.im

@@ -56,7 +56,18 @@ impl Atlas {
     pub fn route(&self, start: C64, goal: C64) -> Result<Route, AtlasError> {
         let in_charts = |what: &str, z: C64| {
             let found: Vec<usize> = self.charts_at(z).into_iter().map(|(i, _)| i).collect();
-            if found.is_empty() {
+            let missing = self
+                .decomposition
+                .piece_at(&self.grid, z)
+                .and_then(|piece| Some((piece, self.failure(piece)?)));
+            if let (true, Some((piece, reason))) = (found.is_empty(), missing) {
+                Err(AtlasError::ChartMissing {
+                    what: what.to_string(),
+                    point: z,
+                    piece,
+                    reason,
+                })
+            } else if found.is_empty() {
                 Err(AtlasError::NotInFreeSpace {
                     what: what.to_string(),
                     point: z,
@@ -139,6 +150,19 @@ impl Atlas {
                     start.re, start.im, starts[0]
                 ),
                 to: format!("the goal ({}, {}) (chart {})", goal.re, goal.im, goals[0]),
+                note: if self.failed.is_empty() {
+                    String::new()
+                } else {
+                    format!(
+                        " (or through the {} pieces whose charts could not be built: {})",
+                        self.failed.len(),
+                        self.failed
+                            .iter()
+                            .map(|e| e.to_string())
+                            .collect::<Vec<_>>()
+                            .join("; ")
+                    )
+                },
             });
         };
         let mut crossings = vec![last];
@@ -174,6 +198,19 @@ impl Atlas {
             goal,
             stages,
             length,
+        })
+    }
+
+    /// Why the chart of `piece` was not built, if it was not.
+    fn failure(&self, piece: usize) -> Option<String> {
+        self.failed.iter().find_map(|e| match e {
+            AtlasError::ChartWorkspace { chart, message }
+            | AtlasError::ChartMap { chart, message }
+                if *chart == piece =>
+            {
+                Some(message.clone())
+            }
+            _ => None,
         })
     }
 

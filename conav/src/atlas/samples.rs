@@ -1,5 +1,5 @@
-//! Synthetic buildings for the atlas's tests and benchmarks: a two-room dumbbell and a corridor
-//! with three rooms behind 0.9 m doors (the plan of issue 10).
+//! Synthetic buildings for the atlas's tests and benchmarks: a two-room dumbbell, a corridor
+//! with three rooms behind 0.9 m doors and a hospital wing of eight rooms (issue 10's plans).
 
 use crate::C64;
 use crate::occupancy::paint::Canvas;
@@ -48,5 +48,32 @@ pub fn three_rooms() -> OccupancyGrid {
         .rect(p(1.5, 6.0), p(3.0, 7.0), Cell::Occupied)
         .rect(p(5.8, 9.3), p(8.8, 9.9), Cell::Occupied)
         .disk(p(11.8, 6.5), 0.3, Cell::Occupied);
+    c.into_grid()
+}
+
+/// A 28 m × 12 m hospital wing: a 2 m corridor y ∈ [5.05, 6.95] along its length, four 7 m
+/// rooms on each side behind 1.0 m doors centred at x = 3.5, 10.5, 17.5, 24.5.
+pub fn hospital_wing() -> OccupancyGrid {
+    let p = C64::new;
+    let mut c = Canvas::new(p(-0.5, -0.5), p(28.5, 12.5), RESOLUTION, Cell::Unknown);
+    c.rect(p(0.0, 0.0), p(28.0, 12.0), Cell::Free).frame(
+        p(0.0, 0.0),
+        p(28.0, 12.0),
+        WALL,
+        Cell::Occupied,
+    );
+    let half = 0.5;
+    for (lo, hi) in [(4.95, 5.05), (6.95, 7.05)] {
+        let mut x = 0.0;
+        for door in [3.5, 10.5, 17.5, 24.5] {
+            c.rect(p(x, lo), p(door - half, hi), Cell::Occupied);
+            x = door + half;
+        }
+        c.rect(p(x, lo), p(28.0, hi), Cell::Occupied);
+    }
+    for x in [7.0, 14.0, 21.0] {
+        c.rect(p(x - 0.05, 0.0), p(x + 0.05, 5.0), Cell::Occupied)
+            .rect(p(x - 0.05, 7.0), p(x + 0.05, 12.0), Cell::Occupied);
+    }
     c.into_grid()
 }
