@@ -75,6 +75,14 @@ fn try_grid(
             r.build_seconds
         );
     }
+    let fig = conav::atlas::atlas_figure(&atlas, &[], 900).unwrap();
+    let saved = fig
+        .save(
+            std::path::Path::new(env!("CARGO_TARGET_TMPDIR")),
+            &format!("atlas_{}", name.replace(' ', "_")),
+        )
+        .unwrap();
+    eprintln!("  figure: {}", saved.png.display());
     let mut arrived = 0;
     for &s in starts {
         let outcome = atlas.route(s, goal).and_then(|route| {
