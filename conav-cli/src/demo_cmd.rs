@@ -269,7 +269,12 @@ fn section_runs(report: &mut String, outcome: &Outcome<'_>, figure_seconds: f64)
         "Goal ({}, {}), k = {}. Critical points of φ on the sphere world: {} (expect one minimum at the goal and one saddle per obstacle).\n",
         goal.re,
         goal.im,
-        outcome.mission.navigation().sphere_function().exponent(),
+        outcome
+            .mission
+            .navigation()
+            .sphere_function()
+            .exponent()
+            .map_or("none (harmonic)".to_string(), |k| k.to_string()),
         outcome.critical["summary"].as_str().unwrap_or("not checked")
     )
     .unwrap();

@@ -7,6 +7,7 @@ mod eval_cmd;
 mod figures_out;
 mod map_cmd;
 mod output;
+mod paths_json;
 mod progress;
 mod simulate_cmd;
 

@@ -126,6 +126,7 @@ pub fn summary_json(scene: &Scene, map: &ConformalMap, outcome: &Outcome<'_>) ->
             json!({
                 "robot": r.index,
                 "model": r.robot.model.name(),
+                "path": crate::paths_json::run(&outcome.mission, r),
                 "start": [s.start.re, s.start.im],
                 "reached_goal": s.reached_goal,
                 "stop": format!("{:?}", s.stop),
@@ -155,6 +156,7 @@ pub fn summary_json(scene: &Scene, map: &ConformalMap, outcome: &Outcome<'_>) ->
     json!({
         "goal": [goal.re, goal.im],
         "k": outcome.mission.navigation().sphere_function().exponent(),
+        "navigation": crate::paths_json::navigation(&outcome.mission),
         "critical_points": outcome.critical,
         "map": crate::map_cmd::report_json(map.report()),
         "simulation_seconds": outcome.seconds,

@@ -5,11 +5,17 @@
 //! * `control_query/*` — one kinematic query on the exact Möbius map of the eccentric annulus
 //!   (map evaluation + φ + ∇φ + u), raw and speed-normalised.
 //! * `kinematic_run/*` — one speed-normalised run to the goal in the annulus.
+//! * `navigation_eval/harmonic-M` — φ_H and ∇φ_H on the same sphere worlds.
+//! * `control_query/*_harmonic_speed` — the speed-normalised query with φ_H: on the annulus and
+//!   on paper-fig2's numerically built map.
+//! * `harmonic_goal/paper-fig2` — moving the goal of φ_H on paper-fig2 (one Green's solve).
 
 use conav::C64;
+use conav::conformal::{ConformalMap, KoebeParams};
 use conav::control::{Kinematic, SpeedProfile};
 use conav::navigation::testing::EccentricAnnulus;
-use conav::navigation::{NavigationFunction, PulledBack};
+use conav::navigation::{FunctionKind, HarmonicFunction, NavigationFunction, PulledBack};
+use conav::scene::Scene;
 use conav::sim::{SimParams, Simulator};
 use conav::transform::{Disk, SphereWorld};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
@@ -36,7 +42,39 @@ fn navigation_eval(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::from_parameter(m), &q, |b, &q| {
             b.iter(|| nav.eval(black_box(q)))
         });
+        let h = HarmonicFunction::new(&ring_world(m), C64::new(0.1, 0.05)).unwrap();
+        group.bench_with_input(BenchmarkId::new("harmonic", m), &q, |b, &q| {
+            b.iter(|| h.eval(black_box(q)))
+        });
     }
+    group.finish();
+}
+
+fn paper_fig2_map() -> ConformalMap {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/paper-fig2.toml");
+    let scene = Scene::load(path).unwrap();
+    ConformalMap::compute(
+        &scene.region,
+        scene.center,
+        &KoebeParams::default(),
+        &mut |_| {},
+    )
+    .unwrap()
+}
+
+fn harmonic_goal(c: &mut Criterion) {
+    let map = paper_fig2_map();
+    let mut nav =
+        PulledBack::with_function(&map, C64::new(0.0, 0.0), FunctionKind::Harmonic, 6).unwrap();
+    let goals = [C64::new(-0.9, 0.2), C64::new(0.9, -0.1)];
+    let mut i = 0;
+    let mut group = c.benchmark_group("harmonic_goal");
+    group.bench_function("paper-fig2", |b| {
+        b.iter(|| {
+            i += 1;
+            nav.set_goal(black_box(goals[i % 2])).unwrap()
+        })
+    });
     group.finish();
 }
 
@@ -50,6 +88,22 @@ fn control_query(c: &mut Criterion) {
     group.bench_function("annulus_raw", |b| b.iter(|| raw.query(&nav, black_box(z))));
     group.bench_function("annulus_speed", |b| {
         b.iter(|| speed.query(&nav, black_box(z)))
+    });
+    let harmonic =
+        PulledBack::with_function(&map, C64::new(-0.5, 0.3), FunctionKind::Harmonic, 6).unwrap();
+    group.bench_function("annulus_harmonic_speed", |b| {
+        b.iter(|| speed.query(&harmonic, black_box(z)))
+    });
+    let fig2 = paper_fig2_map();
+    let kr = PulledBack::new(&fig2, C64::new(0.0, 0.0), 6).unwrap();
+    let h2 =
+        PulledBack::with_function(&fig2, C64::new(0.0, 0.0), FunctionKind::Harmonic, 6).unwrap();
+    let z2 = C64::new(1.0, 0.6);
+    group.bench_function("paper-fig2_kr_speed", |b| {
+        b.iter(|| speed.query(&kr, black_box(z2)))
+    });
+    group.bench_function("paper-fig2_harmonic_speed", |b| {
+        b.iter(|| speed.query(&h2, black_box(z2)))
     });
     group.finish();
 }
@@ -73,6 +127,6 @@ criterion_group! {
     // No plots: the workspace's plotters is built with `ab_glyph` and no registered font, which
     // makes criterion's plotting panic (FontUnavailable).
     config = Criterion::default().without_plots();
-    targets = navigation_eval, control_query, kinematic_run
+    targets = navigation_eval, control_query, kinematic_run, harmonic_goal
 }
 criterion_main!(benches);

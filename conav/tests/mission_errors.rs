@@ -45,6 +45,7 @@ fn kinematic(x: f64, y: f64) -> RobotSpec {
 const NAV: NavigationSpec = NavigationSpec {
     goal: C64::new(-0.5, 0.0),
     k: 6.0,
+    function: conav::navigation::FunctionKind::KoditschekRimon,
 };
 
 #[test]

@@ -55,13 +55,49 @@ fn expect_error(text: &str, fragments: &[&str]) -> SceneProblem {
 }
 
 #[test]
+fn law_and_function_keys_are_read() {
+    let text = edited(
+        "start = [1.0, 0.6]",
+        "start = [1.0, 0.6]\nlaw = \"gradient\"",
+    )
+    .replacen(
+        "[navigation]\n",
+        "[navigation]\nfunction = \"harmonic\"\n",
+        1,
+    );
+    let scene = Scene::from_toml_str(&text, "test.toml").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        scene.robots[0].speed, None,
+        "law = \"gradient\" is the plain law"
+    );
+    let nav = scene.navigation.expect("navigation");
+    assert_eq!(nav.function, conav::navigation::FunctionKind::Harmonic);
+    let text = edited(
+        "start = [1.0, 0.6]",
+        "start = [1.0, 0.6]\nlaw = \"normalised\"\nspeed = 0.2",
+    );
+    let scene = Scene::from_toml_str(&text, "test.toml").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(scene.robots[0].speed, Some(0.2));
+}
+
+#[test]
 fn the_base_scene_is_valid_and_gets_defaults() {
     let scene = Scene::from_toml_str(BASE, "test.toml").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(scene.region.obstacle_count(), 2);
     let nav = scene.navigation.expect("navigation");
     assert_eq!(nav.k, conav::scene::DEFAULT_K);
     let (kin, dynamic) = (scene.robots[0], scene.robots[1]);
-    assert_eq!((kin.gain, kin.speed), (1.0, None));
+    // A kinematic robot with no `law` drives speed-normalised at the default speed; the
+    // dynamic one keeps the plain law; the function is Koditschek–Rimon.
+    assert_eq!(
+        (kin.gain, kin.speed),
+        (1.0, Some(conav::scene::DEFAULT_SPEED))
+    );
+    assert_eq!(dynamic.speed, None);
+    assert_eq!(
+        nav.function,
+        conav::navigation::FunctionKind::KoditschekRimon
+    );
     assert_eq!((dynamic.mass, dynamic.damping), (1.0, 3.2));
     assert_eq!(scene.simulation, conav::scene::SimulationSpec::default());
     assert_eq!(
@@ -224,6 +260,21 @@ fn out_of_range_values_are_rejected() {
         (
             ("damping = 3.2", "damping = 3.2\nspeed = 1"),
             "robots[1].speed is only allowed for kinematic robots, but this robot is dynamic",
+        ),
+        (
+            (
+                "start = [1.0, 0.6]",
+                "start = [1.0, 0.6]\nlaw = \"gradient\"\nspeed = 0.5",
+            ),
+            "robots[0].speed is set but law = \"gradient\" has no speed",
+        ),
+        (
+            ("damping = 3.2", "damping = 3.2\nlaw = \"normalised\""),
+            "robots[1].law is only allowed for kinematic robots, but this robot is dynamic",
+        ),
+        (
+            ("[navigation]\n", "[navigation]\nfunction = \"harmonik\"\n"),
+            "unknown variant `harmonik`",
         ),
         (
             ("radius = 0.2", "radius = -0.2"),

@@ -10,6 +10,7 @@ fn integrate(lambda: C64, n: usize, t_end: f64) -> (C64, f64) {
     let tol = Tolerance {
         rtol: 0.0,
         atol: 1.0,
+        origin: C64::new(0.0, 0.0),
     };
     let mut y = [C64::new(1.0, 0.0)];
     let mut fy = [lambda];
@@ -66,6 +67,7 @@ fn a_failing_stage_aborts_the_step() {
     let tol = Tolerance {
         rtol: 1e-6,
         atol: 1e-9,
+        origin: C64::new(0.0, 0.0),
     };
     let r = step(
         &mut f,

@@ -7,6 +7,7 @@
 //! * [`outcome`] — [`RobotRun`] and [`RunSummary`]: one robot's record and its summary.
 //! * [`plan`] — [`Mission`]: the navigation function built once, robots run in parallel,
 //!   the critical-point check of the exponent.
+//! * [`paths`] — [`PathReport`]: path length vs the shortest path, time vs shortest / speed.
 //! * [`timing`] — self-measurement of (T, T′), control-query and inverse times on this machine.
 //!
 //! # Example
@@ -49,7 +50,8 @@
 //! }
 //! // Another goal: T is evaluated there once, the map is reused. Behind the obstacle, φ is
 //! // flat near 1 at the start (k = 6): the speed-normalised robot arrives in about 5 time
-//! // units, the plain kinematic and dynamic ones would need about 300 and 1000 (t_max 200).
+//! // units; on the plain gradient law (`law = "gradient"`; a kinematic robot with no `law`
+//! // is speed-normalised) a kinematic and the dynamic robot would need about 300 and 1000.
 //! mission.set_goal(conav::C64::new(-0.6, 0.3))?;
 //! assert!(mission.run_robot(2)?.summary.verified());
 //! # Ok::<(), Box<dyn std::error::Error>>(())
@@ -59,6 +61,7 @@ pub mod error;
 pub mod lyapunov;
 pub mod outcome;
 pub mod params;
+pub mod paths;
 pub mod plan;
 pub mod timing;
 
@@ -68,5 +71,6 @@ pub use outcome::{BoundaryClearance, RobotRun, RunSummary};
 pub use params::{
     DEFAULT_LYAPUNOV_RTOL, DEFAULT_SLOWDOWN_FRACTION, MissionParams, exponent_from_spec,
 };
+pub use paths::{DEFAULT_SHORTEST_FRACTION, PathReport, path_length};
 pub use plan::Mission;
 pub use timing::{Timing, TimingParams};

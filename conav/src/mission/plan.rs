@@ -73,7 +73,7 @@ impl<'m> Mission<'m> {
         let sim = params.sim_params(simulation);
         sim.validate().map_err(MissionError::Simulation)?;
         let k = exponent_from_spec(navigation.k)?;
-        let nav = PulledBack::new(map, navigation.goal, k)?;
+        let nav = PulledBack::with_function(map, navigation.goal, navigation.function, k)?;
         let slowdown_radius = params.slowdown_fraction * map.region().diameter();
         let controllers = robots
             .iter()

@@ -15,6 +15,7 @@
 //! relation #min − #saddle + #max = 1 − M of the sphere world (Euler characteristic of a disk
 //! with M holes) holds, i.e. the search found a consistent set (one saddle per obstacle).
 
+use super::choice::SphereField;
 use super::error::NavigationError;
 use super::function::NavigationFunction;
 use crate::C64;
@@ -101,6 +102,7 @@ pub struct DescentSummary {
 /// Result of [`check_critical_points`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct CriticalPointReport {
+    /// The Koditschek–Rimon exponent k; 0 for the harmonic function (it has none).
     pub exponent: u32,
     /// The goal q_d.
     pub goal: C64,
@@ -128,8 +130,8 @@ impl CriticalPointReport {
 }
 
 /// Searches the critical points of `nav` and classifies them (see the module documentation).
-pub fn check_critical_points(
-    nav: &NavigationFunction,
+pub fn check_critical_points<F: SphereField + ?Sized>(
+    nav: &F,
     params: &CriticalPointParams,
 ) -> CriticalPointReport {
     let goal = nav.goal();
@@ -240,7 +242,11 @@ pub fn choose_exponent(
     })
 }
 
-fn grid(nav: &NavigationFunction, n: usize, min_clearance: f64) -> impl Iterator<Item = C64> + '_ {
+fn grid<F: SphereField + ?Sized>(
+    nav: &F,
+    n: usize,
+    min_clearance: f64,
+) -> impl Iterator<Item = C64> + '_ {
     let h = 2.0 / n as f64;
     (0..n * n)
         .map(move |idx| {
@@ -251,7 +257,11 @@ fn grid(nav: &NavigationFunction, n: usize, min_clearance: f64) -> impl Iterator
 }
 
 /// Damped Newton on ∇φ = 0: steps are capped at half the clearance so iterates stay free.
-fn newton(nav: &NavigationFunction, start: C64, params: &CriticalPointParams) -> Option<C64> {
+fn newton<F: SphereField + ?Sized>(
+    nav: &F,
+    start: C64,
+    params: &CriticalPointParams,
+) -> Option<C64> {
     let mut q = start;
     for _ in 0..params.max_newton_iterations {
         let jet = nav.jet(q);
@@ -276,7 +286,7 @@ fn newton(nav: &NavigationFunction, start: C64, params: &CriticalPointParams) ->
 }
 
 /// Normalised descent with step halving; returns the end point.
-fn descend(nav: &NavigationFunction, start: C64, params: &CriticalPointParams) -> C64 {
+fn descend<F: SphereField + ?Sized>(nav: &F, start: C64, params: &CriticalPointParams) -> C64 {
     let mut q = start;
     let mut value = nav.eval(q);
     let mut alpha = params.descent_max_step;
@@ -299,7 +309,11 @@ fn descend(nav: &NavigationFunction, start: C64, params: &CriticalPointParams) -
     q
 }
 
-fn classify(nav: &NavigationFunction, q: C64, params: &CriticalPointParams) -> CriticalPoint {
+fn classify<F: SphereField + ?Sized>(
+    nav: &F,
+    q: C64,
+    params: &CriticalPointParams,
+) -> CriticalPoint {
     let jet = nav.jet(q);
     let eigenvalues = jet.hessian.eigenvalues();
     let [l1, l2] = eigenvalues;

@@ -39,6 +39,11 @@ pub enum NavigationError {
         x = .goal.re, y = .goal.im
     )]
     GoalNotInWorkspace { goal: C64, location: Location },
+    /// The harmonic function's Green's function did not reach its accuracy.
+    #[error(
+        "the Green's function of the sphere world did not converge: boundary residual {residual:e} with {terms} terms per circle (obstacle disks too close together)"
+    )]
+    GreenNotConverged { residual: f64, terms: usize },
     /// The map could not be evaluated at the goal.
     #[error("the map cannot be evaluated at the goal: {0}")]
     GoalEval(#[from] EvalError),

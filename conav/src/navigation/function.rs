@@ -68,7 +68,7 @@ impl Sym2 {
         ))
     }
 
-    fn scaled(self, s: f64) -> Sym2 {
+    pub(crate) fn scaled(self, s: f64) -> Sym2 {
         Sym2 {
             xx: s * self.xx,
             xy: s * self.xy,
@@ -76,7 +76,7 @@ impl Sym2 {
         }
     }
 
-    fn add(self, o: Sym2) -> Sym2 {
+    pub(crate) fn add(self, o: Sym2) -> Sym2 {
         Sym2 {
             xx: self.xx + o.xx,
             xy: self.xy + o.xy,
@@ -85,7 +85,7 @@ impl Sym2 {
     }
 
     /// a bᵀ + b aᵀ.
-    fn sym_outer(a: C64, b: C64) -> Sym2 {
+    pub(crate) fn sym_outer(a: C64, b: C64) -> Sym2 {
         Sym2 {
             xx: 2.0 * a.re * b.re,
             xy: a.re * b.im + a.im * b.re,
@@ -94,7 +94,7 @@ impl Sym2 {
     }
 
     /// a aᵀ.
-    fn outer(a: C64) -> Sym2 {
+    pub(crate) fn outer(a: C64) -> Sym2 {
         Sym2 {
             xx: a.re * a.re,
             xy: a.re * a.im,
@@ -102,7 +102,7 @@ impl Sym2 {
         }
     }
 
-    fn identity(s: f64) -> Sym2 {
+    pub(crate) fn identity(s: f64) -> Sym2 {
         Sym2 {
             xx: s,
             xy: 0.0,
@@ -325,7 +325,7 @@ impl NavigationFunction {
     }
 }
 
-fn validate_world(world: &SphereWorld) -> Result<(), NavigationError> {
+pub(crate) fn validate_world(world: &SphereWorld) -> Result<(), NavigationError> {
     let bad = |i: usize, d: &Disk, defect| NavigationError::InvalidObstacle {
         obstacle: i,
         center: d.center,

@@ -8,8 +8,9 @@
 //! same critical points (mapped by T⁻¹) and Morse indices. The goal x_d is a workspace point;
 //! only T(x_d) is needed, so moving the goal costs one map evaluation and never rebuilds T.
 
+use super::choice::{FunctionKind, SphereFunction};
 use super::error::NavigationError;
-use super::function::{NavValue, NavigationFunction};
+use super::function::NavValue;
 use crate::C64;
 use crate::transform::{EvalError, Location, MapValue, Transformation};
 
@@ -33,7 +34,7 @@ pub struct PulledValue {
 #[derive(Debug)]
 pub struct PulledBack<'a, T: Transformation + ?Sized> {
     map: &'a T,
-    nav: NavigationFunction,
+    nav: SphereFunction,
     goal: C64,
     goal_map: MapValue,
 }
@@ -52,8 +53,19 @@ impl<T: Transformation + ?Sized> Clone for PulledBack<'_, T> {
 impl<'a, T: Transformation + ?Sized> PulledBack<'a, T> {
     /// φ ∘ T for the workspace goal `goal` and exponent `k`: one evaluation of T (at the goal).
     pub fn new(map: &'a T, goal: C64, k: u32) -> Result<Self, NavigationError> {
+        Self::with_function(map, goal, FunctionKind::KoditschekRimon, k)
+    }
+
+    /// The navigation function of `kind` pulled back (`k` is used by Koditschek–Rimon only):
+    /// one evaluation of T at the goal, plus the Green's function solve for the harmonic one.
+    pub fn with_function(
+        map: &'a T,
+        goal: C64,
+        kind: FunctionKind,
+        k: u32,
+    ) -> Result<Self, NavigationError> {
         let goal_map = eval_goal(map, goal)?;
-        let nav = NavigationFunction::new(map.sphere_world(), goal_map.w, k)?;
+        let nav = SphereFunction::new(kind, map.sphere_world(), goal_map.w, k)?;
         Ok(PulledBack {
             map,
             nav,
@@ -62,7 +74,8 @@ impl<'a, T: Transformation + ?Sized> PulledBack<'a, T> {
         })
     }
 
-    /// Moves the goal: one evaluation of T at the new goal, nothing else is recomputed.
+    /// Moves the goal: one evaluation of T at the new goal, nothing else is recomputed (for the
+    /// harmonic function, one solve with the factored Green's-function system).
     /// On error the previous goal is kept.
     pub fn set_goal(&mut self, goal: C64) -> Result<(), NavigationError> {
         let goal_map = eval_goal(self.map, goal)?;
@@ -83,7 +96,7 @@ impl<'a, T: Transformation + ?Sized> PulledBack<'a, T> {
     }
 
     /// The sphere-world navigation function φ.
-    pub fn sphere_function(&self) -> &NavigationFunction {
+    pub fn sphere_function(&self) -> &SphereFunction {
         &self.nav
     }
 
@@ -97,7 +110,8 @@ impl<'a, T: Transformation + ?Sized> PulledBack<'a, T> {
         self.goal_map
     }
 
-    /// The Hessian of φ̃ at the goal is this number times the identity: |T′(x_d)|² · 2/β(T(x_d))^{1/k}.
+    /// The Hessian of φ̃ at the goal is this number times the identity: |T′(x_d)|² times the
+    /// sphere-world one (2/β(T(x_d))^{1/k} for Koditschek–Rimon, 2e^{−2H(T(x_d))} for harmonic).
     /// Near the goal ∇φ̃(z) ≈ goal_curvature · (z − x_d).
     pub fn goal_curvature(&self) -> f64 {
         self.goal_map.dw.norm_sqr() * self.nav.goal_curvature()

@@ -12,6 +12,8 @@
 //!   robot's clearance from every blocked cell (smoothed, checked, level raised until kept).
 //! * [`raster`] — [`rasterize`]: a region as a grid whose blocked cells cover every obstacle
 //!   (for merging obstacles grown by a robot radius).
+//! * [`shortest`] — [`shortest_path`]: the shortest collision-free path on a fine grid
+//!   (Dijkstra, 16 neighbours, pulled taut), the yardstick for run path lengths.
 //! * [`paint`] — drawing synthetic maps (rectangles, disks, letter C) in world coordinates.
 //! * [`samples`] — the shipped office floor plan and a scattered-obstacles test map.
 //! * [`error`] — [`OccupancyError`].
@@ -26,6 +28,7 @@ pub mod grid;
 pub mod paint;
 pub mod raster;
 pub mod samples;
+pub mod shortest;
 pub mod specks;
 pub mod workspace;
 
@@ -34,5 +37,6 @@ pub use error::OccupancyError;
 pub use free_space::{DEFAULT_MIN_HOLE_AREA, FreeSpace, FreeSpaceParams, free_space};
 pub use grid::{Cell, CellIndex, MapExtent, OccupancyGrid};
 pub use raster::rasterize;
+pub use shortest::{ShortestPath, shortest_on_grid, shortest_path};
 pub use specks::{DEFAULT_MIN_SPECK_CELLS, SpeckRemoval, remove_specks};
 pub use workspace::{DEFAULT_SMOOTHING_CELLS, GridParams, GridWorkspace, grid_workspace};

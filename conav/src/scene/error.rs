@@ -53,6 +53,10 @@ pub enum SceneProblem {
         allowed: &'static str,
         model: &'static str,
     },
+    #[error(
+        "{field} is set but law = \"gradient\" has no speed: drop one (\"normalised\" drives at the speed)"
+    )]
+    SpeedWithGradientLaw { field: String },
     #[error("{field}: {error}")]
     Shape {
         field: String,

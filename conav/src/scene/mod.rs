@@ -39,7 +39,8 @@
 //!
 //! [navigation]          # optional
 //! goal = [0.0, 0.0]
-//! k = 6                 # default 6, ≥ 1
+//! k = 6                 # default 6, ≥ 1 (Koditschek–Rimon only)
+//! function = "harmonic" # or "koditschek-rimon" (default): φ_H = e^{−2g}, no parameter
 //!
 //! [[robots]]            # optional, any number
 //! model = "kinematic"   # or "dynamic" (required)
@@ -47,7 +48,8 @@
 //! gain = 1.0            # K, default 1
 //! mass = 1.0            # m, dynamic only, default 1
 //! damping = 3.2         # λ ≥ 0, dynamic only, default 1
-//! speed = 0.5           # kinematic only, optional: speed-normalised law at this speed
+//! speed = 0.5           # kinematic only, default 0.5: speed-normalised law at this speed
+//! law = "gradient"      # or "normalised" (kinematic default); "gradient" = the paper's law
 //!
 //! [simulation]          # optional
 //! t_max = 200.0         # default 200
@@ -79,8 +81,9 @@ mod svg;
 
 pub use error::{SceneError, SceneProblem};
 pub use model::{
-    DEFAULT_DAMPING, DEFAULT_GAIN, DEFAULT_GOAL_TOLERANCE, DEFAULT_K, DEFAULT_MASS, DEFAULT_T_MAX,
-    MAX_NODES, MIN_NODES, NavigationSpec, RobotModel, RobotSpec, Scene, SimulationSpec,
+    DEFAULT_DAMPING, DEFAULT_GAIN, DEFAULT_GOAL_TOLERANCE, DEFAULT_K, DEFAULT_MASS, DEFAULT_SPEED,
+    DEFAULT_T_MAX, MAX_NODES, MIN_NODES, NavigationSpec, RobotModel, RobotSpec, Scene,
+    SimulationSpec,
 };
 pub use occupancy_file::{
     DEFAULT_FREE_THRESH, DEFAULT_OCCUPIED_THRESH, OccupancyFileError, OccupancyFileProblem,

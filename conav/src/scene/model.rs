@@ -10,12 +10,20 @@ use super::error::{SceneError, SceneProblem};
 use super::grid::grid_region;
 use super::grown::grown_region;
 use super::shapes::to_shape;
-use super::spec::{ModelName, RobotTable, SceneFile, ShapeTable, parse_table};
+use super::spec::{
+    FunctionName, LawName, ModelName, RobotTable, SceneFile, ShapeTable, parse_table,
+};
 use crate::C64;
 use crate::geometry::{BoundaryName, Region};
+use crate::navigation::FunctionKind;
 use crate::occupancy::GridWorkspace;
 use crate::transform::{BoundaryRole, Location};
 use std::path::Path;
+
+/// Default speed (workspace units per time unit) of a kinematic robot that names no `law`: it
+/// drives with the speed-normalised law at this speed (0.5 m/s on a map in metres, a typical
+/// indoor robot; about 3 s across the paper's unit-size scenes).
+pub const DEFAULT_SPEED: f64 = 0.5;
 
 /// Default exponent k of the Koditschek–Rimon navigation function (the paper's value).
 pub const DEFAULT_K: f64 = 6.0;
@@ -69,6 +77,9 @@ pub struct NavigationSpec {
     pub goal: C64,
     /// The exponent k ≥ 1 of the navigation function (default [`DEFAULT_K`]).
     pub k: f64,
+    /// Which navigation function (`function`, default Koditschek–Rimon; k is its parameter and
+    /// unused by the harmonic one).
+    pub function: FunctionKind,
 }
 
 /// Which feedback law drives a robot.
@@ -102,7 +113,10 @@ pub struct RobotSpec {
     pub mass: f64,
     /// The damping λ ≥ 0 (dynamic robots; [`DEFAULT_DAMPING`] and unused for kinematic ones).
     pub damping: f64,
-    /// Kinematic robots only: drive with the speed-normalised law at this speed > 0.
+    /// Kinematic robots only: drive with the speed-normalised law at this speed > 0 (workspace
+    /// units per time unit). `None` is the paper's plain gradient law. In a scene file the
+    /// default for a kinematic robot is `law = "normalised"` at [`DEFAULT_SPEED`];
+    /// `law = "gradient"` asks for the plain law.
     pub speed: Option<f64>,
 }
 
@@ -248,7 +262,11 @@ impl Scene {
                 let k = nav.k.unwrap_or(DEFAULT_K);
                 finite("navigation.k", k)?;
                 in_range("navigation.k", k, k >= 1.0, "must be ≥ 1")?;
-                Ok(NavigationSpec { goal, k })
+                let function = match nav.function {
+                    None | Some(FunctionName::KoditschekRimon) => FunctionKind::KoditschekRimon,
+                    Some(FunctionName::Harmonic) => FunctionKind::Harmonic,
+                };
+                Ok(NavigationSpec { goal, k, function })
             })
             .transpose()?;
         let robots = robot_tables
@@ -324,6 +342,25 @@ fn to_robot(
     only_for("mass", robot.mass, RobotModel::Dynamic)?;
     only_for("damping", robot.damping, RobotModel::Dynamic)?;
     only_for("speed", robot.speed, RobotModel::Kinematic)?;
+    let law_field = field("law");
+    let speed = match (robot.law, model) {
+        (Some(LawName::Normalised), RobotModel::Dynamic) => {
+            return Err(SceneProblem::NotForModel {
+                field: law_field,
+                allowed: RobotModel::Kinematic.name(),
+                model: model.name(),
+            });
+        }
+        (Some(LawName::Gradient), _) if robot.speed.is_some() => {
+            return Err(SceneProblem::SpeedWithGradientLaw {
+                field: field("speed"),
+            });
+        }
+        (Some(LawName::Gradient), _) | (None, RobotModel::Dynamic) => None,
+        (None | Some(LawName::Normalised), RobotModel::Kinematic) => {
+            Some(robot.speed.unwrap_or(DEFAULT_SPEED))
+        }
+    };
     let damping = robot.damping.unwrap_or(DEFAULT_DAMPING);
     finite(&field("damping"), damping)?;
     in_range(&field("damping"), damping, damping >= 0.0, "must be ≥ 0")?;
@@ -333,10 +370,7 @@ fn to_robot(
         gain: positive(&field("gain"), robot.gain.unwrap_or(DEFAULT_GAIN))?,
         mass: positive(&field("mass"), robot.mass.unwrap_or(DEFAULT_MASS))?,
         damping,
-        speed: robot
-            .speed
-            .map(|s| positive(&field("speed"), s))
-            .transpose()?,
+        speed: speed.map(|s| positive(&field("speed"), s)).transpose()?,
     })
 }
 

@@ -99,6 +99,24 @@ pub(crate) enum ShapeTable {
 pub(crate) struct NavigationTable {
     pub goal: [f64; 2],
     pub k: Option<f64>,
+    pub function: Option<FunctionName>,
+}
+
+/// The `function` of `[navigation]`.
+#[derive(Clone, Copy, Debug, Deserialize)]
+pub(crate) enum FunctionName {
+    #[serde(rename = "koditschek-rimon")]
+    KoditschekRimon,
+    #[serde(rename = "harmonic")]
+    Harmonic,
+}
+
+/// The `law` of a robot.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub(crate) enum LawName {
+    Gradient,
+    Normalised,
 }
 
 /// The `model` of a robot.
@@ -119,6 +137,7 @@ pub(crate) struct RobotTable {
     pub mass: Option<f64>,
     pub damping: Option<f64>,
     pub speed: Option<f64>,
+    pub law: Option<LawName>,
 }
 
 /// `[simulation]`.

@@ -46,6 +46,12 @@ pub const ERROR_EXPONENT: f64 = 1.0 / 5.0;
 pub struct Tolerance {
     pub rtol: f64,
     pub atol: f64,
+    /// The first component is measured from this point (the goal) in the relative part:
+    /// scale atol + rtol·|y₀ − origin|. Error control then does not depend on where the
+    /// coordinate origin is, and tightens as the robot nears the goal (with the origin at 0, a
+    /// robot 10 m from it had a tolerance of 1e-5 m and stagnated at the step-size stability
+    /// limit 5e-6 m short of a 1e-6 m goal tolerance).
+    pub origin: C64,
 }
 
 /// A trial step: the new state, f there (FSAL), the caller's data from that evaluation, and the
@@ -105,7 +111,13 @@ pub fn step<const N: usize, A, E>(
     for i in 0..N {
         let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
         let scale = |a: f64, b: f64| tol.atol + tol.rtol * a.abs().max(b.abs());
-        let (sr, si) = (scale(y[i].re, y_new[i].re), scale(y[i].im, y_new[i].im));
+        let o = if i == 0 {
+            tol.origin
+        } else {
+            C64::new(0.0, 0.0)
+        };
+        let (a, b) = (y[i] - o, y_new[i] - o);
+        let (sr, si) = (scale(a.re, b.re), scale(a.im, b.im));
         sum += (e.re / sr).powi(2) + (e.im / si).powi(2);
     }
     Ok(Trial {

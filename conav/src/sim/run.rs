@@ -239,6 +239,7 @@ fn drive<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
     let tol = Tolerance {
         rtol: params.rtol,
         atol: params.atol,
+        origin: nav.goal(),
     };
     let mut h = match params.initial_step {
         Some(h) => h,
@@ -415,7 +416,8 @@ fn initial_step<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
 ) -> f64 {
     let norm = |v: &[C64; N]| {
         let mut s = 0.0;
-        for (vi, yi) in v.iter().zip(y) {
+        for (i, (vi, yi)) in v.iter().zip(y).enumerate() {
+            let yi = if i == 0 { yi - tol.origin } else { *yi };
             s += (vi.re / (tol.atol + tol.rtol * yi.re.abs())).powi(2);
             s += (vi.im / (tol.atol + tol.rtol * yi.im.abs())).powi(2);
         }
