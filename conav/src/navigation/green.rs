@@ -242,8 +242,8 @@ impl GreenCoefficients {
             let mirror = 1.0 - s.center.conj() * w;
             let minv = mirror.inv();
             let big_z = s.radius * w * minv;
-            let (p, dp) = horner_d1(&s.coefs, zeta);
-            let (q, dq) = horner_d1(&s.mirror, big_z);
+            let (p, dp) = horner_d1(cut(&s.coefs, zeta), zeta);
+            let (q, dq) = horner_d1(cut(&s.mirror, big_z), big_z);
             h += 0.5 * a * (d.norm_sqr() * minv.norm_sqr()).ln() + p.re - q.re;
             // dζ/dw = −ζ/d, dZ/dw = r/(1 − c̄w)², d log(1 − c̄w)/dw = −c̄/(1 − c̄w).
             dh += a * (inv + s.center.conj() * minv)
@@ -290,6 +290,24 @@ impl GreenCoefficients {
                 .map(|s| 2 * s.coefs.len())
                 .sum::<usize>()
     }
+}
+
+/// The leading terms of a series that matter at z: coefficients are at most ~1, so terms past
+/// |z|ⁿ < 5e-17 are dropped (18 terms for |z| < 1/8, 27 for 1/4, 54 for 1/2) — the query
+/// evaluates far fewer terms away from a circle than on it.
+#[inline]
+fn cut(coefs: &[C64], z: C64) -> &[C64] {
+    let r2 = z.norm_sqr();
+    let n = if r2 < 1.0 / 64.0 {
+        18
+    } else if r2 < 1.0 / 16.0 {
+        27
+    } else if r2 < 0.25 {
+        54
+    } else {
+        coefs.len()
+    };
+    &coefs[..n.min(coefs.len())]
 }
 
 /// Σ_{n≥1} coefs[n−1] ζ^{n−1}.
