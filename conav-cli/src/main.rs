@@ -8,6 +8,7 @@ mod failures;
 mod figures_out;
 mod map_cmd;
 mod output;
+mod paths_json;
 mod progress;
 mod simulate_cmd;
 
