@@ -101,17 +101,28 @@ pub fn simulate<'m>(scene: &Scene, map: &'m ConformalMap, path: &Path) -> Result
     })
 }
 
-/// `run,t,x,y,vx,vy,phi`, runs numbered from 0 in scene order.
+/// `run,t,x,y,vx,vy,phi`, runs numbered from 0 in scene order; with any unicycle robot also
+/// `theta,v,omega` (empty for the point robots' rows).
 pub fn trajectories_csv(runs: &[RobotRun]) -> String {
-    let mut out = String::from("run,t,x,y,vx,vy,phi\n");
+    let poses = runs.iter().any(|r| !r.record.poses.is_empty());
+    let mut out = String::from("run,t,x,y,vx,vy,phi");
+    out += if poses { ",theta,v,omega\n" } else { "\n" };
     for run in runs {
-        for s in &run.record.samples {
-            writeln!(
+        for (j, s) in run.record.samples.iter().enumerate() {
+            write!(
                 out,
                 "{},{},{},{},{},{},{}",
                 run.index, s.t, s.x.re, s.x.im, s.v.re, s.v.im, s.phi
             )
             .expect("write to String");
+            if poses {
+                match run.record.poses.get(j) {
+                    Some(p) => write!(out, ",{},{},{}", p.theta, p.v, p.omega),
+                    None => write!(out, ",,,"),
+                }
+                .expect("write to String");
+            }
+            out.push('\n');
         }
     }
     out
@@ -148,6 +159,7 @@ pub fn summary_json(scene: &Scene, map: &ConformalMap, outcome: &Outcome<'_>) ->
                     "max_increase": s.lyapunov.max_increase,
                     "non_increasing": s.lyapunov.non_increasing,
                 },
+                "unicycle": unicycle_json(r),
             })
         })
         .collect();
@@ -159,6 +171,30 @@ pub fn summary_json(scene: &Scene, map: &ConformalMap, outcome: &Outcome<'_>) ->
         "map": crate::map_cmd::report_json(map.report()),
         "simulation_seconds": outcome.seconds,
         "runs": runs,
+    })
+}
+
+/// A unicycle run's limits against the recorded v, ω, and its final heading (null for point
+/// robots).
+fn unicycle_json(r: &RobotRun) -> Value {
+    let (Some(u), Some(last)) = (r.robot.unicycle, r.record.poses.last()) else {
+        return Value::Null;
+    };
+    let max = |f: fn(&conav::sim::PoseSample) -> f64| {
+        r.record
+            .poses
+            .iter()
+            .map(|p| f(p).abs())
+            .fold(0.0, f64::max)
+    };
+    json!({
+        "max_speed": u.max_speed,
+        "max_turn_rate": u.max_turn_rate,
+        "max_v": max(|p| p.v),
+        "max_omega": max(|p| p.omega),
+        "final_theta": last.theta,
+        "final_heading": u.final_heading,
+        "heading_error": u.final_heading.map(|h| conav::control::unicycle::wrap(last.theta - h).abs()),
     })
 }
 
@@ -186,5 +222,28 @@ fn print_outcome(scene: &Scene, runs: &[RobotRun]) {
             s.final_distance,
             s.min_clearance
         );
+        if let (Some(u), Some(last)) = (r.robot.unicycle, r.record.poses.last()) {
+            let max = |f: fn(&conav::sim::PoseSample) -> f64| {
+                r.record
+                    .poses
+                    .iter()
+                    .map(|p| f(p).abs())
+                    .fold(0.0, f64::max)
+            };
+            let heading = match u.final_heading {
+                Some(h) => format!(
+                    ", heading error {:.2e} rad",
+                    conav::control::unicycle::wrap(last.theta - h).abs()
+                ),
+                None => String::new(),
+            };
+            println!(
+                "    max |v| {:.4} (limit {}), max |ω| {:.4} (limit {}){heading}",
+                max(|p| p.v),
+                u.max_speed,
+                max(|p| p.omega),
+                u.max_turn_rate
+            );
+        }
     }
 }

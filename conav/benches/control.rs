@@ -5,12 +5,18 @@
 //! * `control_query/*` — one kinematic query on the exact Möbius map of the eccentric annulus
 //!   (map evaluation + φ + ∇φ + u), raw and speed-normalised.
 //! * `kinematic_run/*` — one speed-normalised run to the goal in the annulus.
+//! * `controller/*` — one [`Controller::command`] (the real-robot loop's call: state → command,
+//!   limits applied), kinematic and unicycle, on the annulus and on the built map of
+//!   scenes/paper-fig2.toml; and `map_eval2/paper-fig2` (T, T′, T″).
 
 use conav::C64;
-use conav::control::{Kinematic, SpeedProfile};
+use conav::conformal::{ConformalMap, KoebeParams};
+use conav::control::{Controller, Kinematic, Pose, RobotState, SpeedProfile, Unicycle};
 use conav::navigation::testing::EccentricAnnulus;
 use conav::navigation::{NavigationFunction, PulledBack};
+use conav::scene::Scene;
 use conav::sim::{SimParams, Simulator};
+use conav::transform::Transformation;
 use conav::transform::{Disk, SphereWorld};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -68,11 +74,99 @@ fn kinematic_run(c: &mut Criterion) {
     group.finish();
 }
 
+fn controller(c: &mut Criterion) {
+    let annulus = EccentricAnnulus::new(0.3, 0.4);
+    let scene = Scene::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenes/paper-fig2.toml"
+    ))
+    .expect("scene");
+    let map = ConformalMap::compute(
+        &scene.region,
+        scene.center,
+        &KoebeParams::default(),
+        &mut |_| {},
+    )
+    .expect("map");
+    let mut group = c.benchmark_group("controller");
+    let kinematic = Kinematic::new(1.0)
+        .unwrap()
+        .with_speed(SpeedProfile::new(0.5, 0.05).unwrap());
+    let unicycle = Unicycle::new(0.5, 2.0)
+        .unwrap()
+        .with_max_acceleration(1.0)
+        .unwrap()
+        .with_final_heading(0.5)
+        .unwrap();
+    let pose = |x| RobotState::Pose {
+        pose: Pose {
+            position: x,
+            heading: 0.3,
+        },
+        speed: 0.2,
+    };
+    let point = |x| RobotState::Point {
+        position: x,
+        velocity: C64::new(0.0, 0.0),
+    };
+    {
+        let nav = PulledBack::new(&annulus, C64::new(-0.5, 0.3), 6).unwrap();
+        let k = Controller::new(&nav, kinematic.into())
+            .unwrap()
+            .with_max_speed(0.5);
+        let u = Controller::new(&nav, unicycle.into()).unwrap();
+        let x = C64::new(0.85, 0.01);
+        group.bench_function("annulus_kinematic", |b| {
+            b.iter(|| k.command(black_box(point(x)), 1e-3))
+        });
+        group.bench_function("annulus_unicycle", |b| {
+            b.iter(|| u.command(black_box(pose(x)), 1e-3))
+        });
+    }
+    {
+        let nav = PulledBack::new(&map, C64::new(0.0, 0.0), 6).unwrap();
+        let k = Controller::new(&nav, kinematic.into())
+            .unwrap()
+            .with_max_speed(0.5);
+        let u = Controller::new(&nav, unicycle.into()).unwrap();
+        let xs: Vec<C64> = (0..64)
+            .map(|j| C64::from_polar(0.9 + 0.3 * ((j % 4) as f64), 0.37 * j as f64))
+            .filter(|&x| map.eval(x).is_ok())
+            .collect();
+        let mut i = 0;
+        group.bench_function("paper-fig2_kinematic", |b| {
+            b.iter(|| {
+                i = (i + 1) % xs.len();
+                k.command(black_box(point(xs[i])), 1e-3)
+            })
+        });
+        group.bench_function("paper-fig2_unicycle", |b| {
+            b.iter(|| {
+                i = (i + 1) % xs.len();
+                u.command(black_box(pose(xs[i])), 1e-3)
+            })
+        });
+        group.bench_function("paper-fig2_map_eval2", |b| {
+            b.iter(|| {
+                i = (i + 1) % xs.len();
+                map.eval2(black_box(xs[i]))
+            })
+        });
+        group.bench_function("paper-fig2_map_eval", |b| {
+            b.iter(|| {
+                i = (i + 1) % xs.len();
+                map.eval(black_box(xs[i]))
+            })
+        });
+    }
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     // No plots: the workspace's plotters is built with `ab_glyph` and no registered font, which
     // makes criterion's plotting panic (FontUnavailable).
     config = Criterion::default().without_plots();
-    targets = navigation_eval, control_query, kinematic_run
+    targets = navigation_eval, control_query, kinematic_run, controller
 }
 criterion_main!(benches);

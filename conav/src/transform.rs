@@ -53,6 +53,27 @@ pub struct MapValue {
     pub dw: C64,
 }
 
+/// T(z), T′(z) and T″(z) at one point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MapJet {
+    /// T(z).
+    pub w: C64,
+    /// T′(z).
+    pub dw: C64,
+    /// T″(z).
+    pub d2w: C64,
+}
+
+impl MapJet {
+    /// T and T′ alone.
+    pub fn value(&self) -> MapValue {
+        MapValue {
+            w: self.w,
+            dw: self.dw,
+        }
+    }
+}
+
 /// Where a point lies relative to a workspace.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Location {
@@ -87,6 +108,39 @@ fn describe_outside(b: BoundaryRole) -> String {
 pub trait Transformation: Send + Sync {
     /// T(z) and T′(z) for z in the closed workspace; an error for any other point.
     fn eval(&self, z: C64) -> Result<MapValue, EvalError>;
+    /// T(z), T′(z) and T″(z) for z in the closed workspace; an error for any other point.
+    ///
+    /// [`crate::conformal::ConformalMap`] and the exact test maps compute T″ exactly (to
+    /// rounding); this default takes central differences of T′ with step 1e-5·max(1, |z|)
+    /// (relative error ~1e-9), along x or, where that leaves the workspace, along y.
+    fn eval2(&self, z: C64) -> Result<MapJet, EvalError> {
+        let at = self.eval(z)?;
+        let h = 1e-5 * z.norm().max(1.0);
+        for dir in [C64::new(1.0, 0.0), C64::new(0.0, 1.0)] {
+            let step = dir * h;
+            if let (Ok(a), Ok(b)) = (self.eval(z + step), self.eval(z - step)) {
+                return Ok(MapJet {
+                    w: at.w,
+                    dw: at.dw,
+                    d2w: (a.dw - b.dw) / (2.0 * step),
+                });
+            }
+        }
+        // One-sided, towards whichever side can be evaluated.
+        for step in [h, -h].map(|s| C64::new(s, 0.0)) {
+            if let Ok(a) = self.eval(z + step) {
+                return Ok(MapJet {
+                    w: at.w,
+                    dw: at.dw,
+                    d2w: (a.dw - at.dw) / step,
+                });
+            }
+        }
+        Err(EvalError::OutsideWorkspace {
+            point: z,
+            boundary: BoundaryRole::Outer,
+        })
+    }
     /// The image sphere world.
     fn sphere_world(&self) -> &SphereWorld;
     /// Where `z` lies relative to the workspace.

@@ -17,6 +17,7 @@ fn robot(model: RobotModel) -> RobotSpec {
         mass: 1.0,
         damping: 3.2,
         speed: None,
+        unicycle: None,
     }
 }
 

@@ -39,6 +39,7 @@ fn kinematic(x: f64, y: f64) -> RobotSpec {
         mass: 1.0,
         damping: 1.0,
         speed: None,
+        unicycle: None,
     }
 }
 

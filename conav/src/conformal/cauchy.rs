@@ -306,6 +306,30 @@ impl CauchySum {
         (sums_at(self, z), acc.total())
     }
 
+    /// Per boundary, the data the sum was built from: nodes η_j, weights w_j, values F_j and
+    /// derivatives F′_j (the last two recovered from the stored products w_j F_j, w_j F′_j, so
+    /// to a rounding unit). For building related sums, e.g. of F′ and F″ ([`super::second`]).
+    pub fn parts(&self) -> Vec<[Vec<C64>; 4]> {
+        self.groups
+            .iter()
+            .map(|g| {
+                let mut out: [Vec<C64>; 4] = Default::default();
+                let lanes = self.blocks[g.blocks.0..g.blocks.1]
+                    .iter()
+                    .flat_map(|b| (0..LANES).map(move |l| (b, l)))
+                    .take(g.nodes);
+                for (b, l) in lanes {
+                    let w = C64::new(b.wr[l], b.wi[l]);
+                    out[0].push(C64::new(b.x[l], b.y[l]));
+                    out[1].push(w);
+                    out[2].push(C64::new(b.fr[l], b.fi[l]) / w);
+                    out[3].push(C64::new(b.dr[l], b.di[l]) / w);
+                }
+                out
+            })
+            .collect()
+    }
+
     /// The nodes η_j, in order.
     pub fn nodes(&self) -> impl Iterator<Item = C64> + '_ {
         self.groups.iter().flat_map(|g| {

@@ -27,9 +27,11 @@
 
 use super::cauchy::{CauchySum, CauchyValue, Part};
 use super::cells::Cells;
+use super::second::second_derivative_sum;
 use super::spectral::Spectral;
 use crate::C64;
 use crate::transform::BoundaryRole;
+use std::sync::OnceLock;
 
 /// Default relative spectral tail allowed in the dropped band.
 ///
@@ -116,6 +118,8 @@ pub struct CompactMap {
     strides: Vec<usize>,
     forward: CauchySum,
     inverse: CauchySum,
+    /// The (T′, T″) sum of [`super::second`], built on first use.
+    second: OnceLock<CauchySum>,
 }
 
 impl CompactMap {
@@ -133,6 +137,7 @@ impl CompactMap {
             strides: plain.strides,
             forward,
             inverse,
+            second: OnceLock::new(),
         }
     }
 
@@ -190,6 +195,7 @@ impl CompactMap {
             strides: strides.to_vec(),
             forward: CauchySum::grouped(&forward),
             inverse: CauchySum::grouped(&inverse),
+            second: OnceLock::new(),
         }
     }
 
@@ -214,6 +220,33 @@ impl CompactMap {
     #[inline]
     pub fn eval_located(&self, z: C64) -> CauchyValue {
         self.forward.eval_located(z)
+    }
+
+    /// (T(z), T′(z), T″(z)) for z in the closed workspace (not checked): the forward sum and
+    /// the sum of [`super::second`] (built on the first call; [`CompactMap::prepare_second`]
+    /// builds it ahead).
+    #[inline]
+    pub fn eval2(&self, z: C64) -> (C64, C64, C64) {
+        let (w, dw) = self.forward.eval(z);
+        (w, dw, self.second().eval(z).1)
+    }
+
+    /// T, T′ with the location indicators of [`CauchySum::eval_located`], and T″.
+    #[inline]
+    pub fn eval2_located(&self, z: C64) -> (CauchyValue, C64) {
+        (self.forward.eval_located(z), self.second().eval(z).1)
+    }
+
+    /// Builds the T″ sum now (a few tens of milliseconds) rather than on the first
+    /// [`CompactMap::eval2`] — for a control loop that must not stall.
+    pub fn prepare_second(&self) {
+        self.second();
+    }
+
+    #[inline]
+    fn second(&self) -> &CauchySum {
+        self.second
+            .get_or_init(|| second_derivative_sum(&self.forward))
     }
 
     /// The first guess (T⁻¹(w), (T⁻¹)′(w)) for w in the closed sphere world.

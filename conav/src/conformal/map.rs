@@ -8,7 +8,7 @@ use super::inverse::{self, InverseError, InverseParams, InverseValue};
 use super::koebe::{ComposedMap, Domain, KoebeError, KoebeParams, KoebeReport, Progress};
 use crate::C64;
 use crate::geometry::{Curve, Region};
-use crate::transform::{Disk, EvalError, Location, MapValue, SphereWorld, Transformation};
+use crate::transform::{Disk, EvalError, Location, MapJet, MapValue, SphereWorld, Transformation};
 
 /// Failure to build a map.
 #[derive(Debug, thiserror::Error)]
@@ -202,6 +202,12 @@ impl ConformalMap {
             .for_each(|(o, &z)| *o = self.eval(z));
     }
 
+    /// Builds the T″ evaluator now instead of on the first [`Transformation::eval2`] (a few
+    /// tens of milliseconds; see [`super::second`]).
+    pub fn prepare_second_derivative(&self) {
+        self.composed.compact().prepare_second();
+    }
+
     /// (T(z), T′(z)) without checking that z is in the workspace: for callers that already
     /// know (the simulator checks every trial point).
     #[inline]
@@ -231,6 +237,25 @@ impl Transformation for ConformalMap {
                 w: at.value,
                 dw: at.deriv,
             }),
+        }
+    }
+
+    fn eval2(&self, z: C64) -> Result<MapJet, EvalError> {
+        if !(z.re.is_finite() && z.im.is_finite()) {
+            return Err(EvalError::NotFinite { point: z });
+        }
+        let (at, d2w) = self.composed.compact().eval2_located(z);
+        let jet = MapJet {
+            w: at.value,
+            dw: at.deriv,
+            d2w,
+        };
+        if at.certainly_inside() {
+            return Ok(jet);
+        }
+        match self.region.locate(z) {
+            Location::Outside(boundary) => Err(EvalError::OutsideWorkspace { point: z, boundary }),
+            _ => Ok(jet),
         }
     }
 

@@ -8,6 +8,7 @@
 //! * [`cells`] — a quadtree over a Cauchy sum's nodes: near panels directly, the rest by a series.
 //! * [`local`] — the far nodes' part of a Cauchy sum as a series about a cell's centre.
 //! * [`compact`] — T, T′ and a guess of T⁻¹ from the final boundary data (resampled).
+//! * [`second`] — T″ from the same boundary data: one more Cauchy sum (of T′ and T″).
 //! * [`koebe`] — the Koebe-type iteration: parameters, report, errors, the driver and `ComposedMap`.
 //! * `sweep` (private) — one build at fixed node counts: carried state, sweeps, probe, circle fits.
 //! * [`agreement`] — the build's check of its compact evaluator against the composition.
@@ -28,6 +29,7 @@ pub mod map;
 pub mod neumann;
 pub mod nodes;
 pub mod saved;
+pub mod second;
 pub mod simply;
 pub mod spectral;
 mod sweep;

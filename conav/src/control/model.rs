@@ -27,6 +27,7 @@
 //! Away from the goal the speed is ≈ v wherever |u| ≫ c r η, i.e. everywhere but a tiny
 //! neighbourhood of the saddles (where it must vanish).
 
+use super::unicycle::Unicycle;
 use crate::C64;
 
 /// Default gain K (the reference paper's choice).
@@ -193,6 +194,14 @@ impl Dynamic {
 pub enum RobotModel {
     Kinematic(Kinematic),
     Dynamic(Dynamic),
+    /// A differential-drive robot ([`super::unicycle`]).
+    Unicycle(Unicycle),
+}
+
+impl From<Unicycle> for RobotModel {
+    fn from(u: Unicycle) -> Self {
+        RobotModel::Unicycle(u)
+    }
 }
 
 impl From<Kinematic> for RobotModel {
@@ -208,11 +217,12 @@ impl From<Dynamic> for RobotModel {
 }
 
 impl RobotModel {
-    /// The gain K.
+    /// The gain K (for a unicycle, its heading gain k).
     pub fn gain(&self) -> f64 {
         match self {
             RobotModel::Kinematic(k) => k.gain,
             RobotModel::Dynamic(d) => d.gain,
+            RobotModel::Unicycle(u) => u.heading_gain(),
         }
     }
 }

@@ -86,6 +86,23 @@ pub fn robot_label(robot: &RobotSpec, with_start: bool) -> String {
     let mut label = match robot.model {
         RobotModel::Kinematic => "kinematic".to_string(),
         RobotModel::Dynamic => format!("dynamic λ = {}", number(robot.damping)),
+        RobotModel::Unicycle => match robot.unicycle {
+            Some(u) => {
+                let mut s = format!(
+                    "unicycle v ≤ {}, ω ≤ {}",
+                    number(u.max_speed),
+                    number(u.max_turn_rate)
+                );
+                if u.reverse {
+                    s += ", reversing";
+                }
+                if let Some(h) = u.final_heading {
+                    s += &format!(", final θ {}", number((h * 1000.0).round() / 1000.0));
+                }
+                s
+            }
+            None => "unicycle".to_string(),
+        },
     };
     if robot.model == RobotModel::Dynamic && robot.mass != 1.0 {
         label += &format!(", m = {}", number(robot.mass));
@@ -107,6 +124,38 @@ pub(crate) fn robot_color(colors: &[Color], i: usize) -> Color {
     colors.get(i).copied().unwrap_or_else(|| palette(i))
 }
 
+/// Arrows a unicycle's heading along its path: one at the start and then one every `spacing`
+/// of path length (heading interpolated between samples), each 0.3·`spacing` long; none for
+/// point robots. Each arrow is a polyline tail → tip → barb, tip → barb.
+pub(crate) fn heading_arrows(run: &RobotRun, spacing: f64) -> Vec<Vec<C64>> {
+    let (samples, poses) = (&run.record.samples, &run.record.poses);
+    if poses.len() != samples.len() || samples.is_empty() || spacing.is_nan() || spacing <= 0.0 {
+        return Vec::new();
+    }
+    let length = 0.3 * spacing;
+    let arrow = |at: C64, theta: f64| {
+        let dir = C64::from_polar(length, theta);
+        let tip = at + 0.5 * dir;
+        let barb = |turn: f64| tip - 0.4 * dir * C64::from_polar(1.0, turn);
+        vec![at - 0.5 * dir, tip, barb(0.45), tip, barb(-0.45)]
+    };
+    let mut out = vec![arrow(samples[0].x, poses[0].theta)];
+    let mut next = spacing;
+    let mut walked = 0.0;
+    for j in 1..samples.len() {
+        let (a, b) = (samples[j - 1].x, samples[j].x);
+        let step = (b - a).norm();
+        while walked + step >= next && step > 0.0 {
+            let s = (next - walked) / step;
+            let theta = poses[j - 1].theta + s * (poses[j].theta - poses[j - 1].theta);
+            out.push(arrow(a + s * (b - a), theta));
+            next += spacing;
+        }
+        walked += step;
+    }
+    out
+}
+
 /// Draws each run's trajectory (densified with pieces ≤ `max_length`, then carried through
 /// `carry`), a start marker per distinct start (the robot's colour, dark grey where several
 /// robots share it), the goal marker at `goal`, and the legend.
@@ -126,6 +175,9 @@ pub(crate) fn runs(
             robot_label(&run.robot, distinct_starts),
             LegendKey::Line(stroke),
         );
+        for arrow in heading_arrows(run, 25.0 * max_length) {
+            fig.polyline(&carry(&arrow), Stroke::new(robot_color(colors, k), 1.2));
+        }
     }
     for (k, run) in runs.iter().enumerate() {
         let shared = runs

@@ -15,7 +15,7 @@ use super::outcome::{RobotRun, RunSummary};
 use super::params::{MissionParams, exponent_from_spec};
 use crate::C64;
 use crate::conformal::ConformalMap;
-use crate::control::{self, Dynamic, Kinematic, SpeedProfile};
+use crate::control::{self, Dynamic, Kinematic, Pose, SpeedProfile, Unicycle};
 use crate::navigation::{
     CriticalPointParams, CriticalPointReport, PulledBack, check_critical_points,
 };
@@ -85,6 +85,11 @@ impl<'m> Mission<'m> {
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;
+        // Unicycles need T″: build its evaluator here, not lazily inside the parallel runs
+        // (a lazy build that itself runs on rayon, awaited by other rayon tasks, could block).
+        if robots.iter().any(|r| r.unicycle.is_some()) {
+            map.prepare_second_derivative();
+        }
         Ok(Mission {
             nav,
             robots: robots.to_vec(),
@@ -174,9 +179,18 @@ impl<'m> Mission<'m> {
         let sim = Simulator::new(&self.nav, self.controllers[index], self.sim.clone())
             .map_err(|e| fail(e.into()))?;
         let mut observe = |p: &Progress<'_>| observer(index, p);
-        let record = sim
-            .run_observed(Start::from(robot.start), &mut observe)
-            .map_err(|e| fail(e.into()))?;
+        let record = match robot.unicycle {
+            Some(u) => sim.run_pose_observed(
+                Pose {
+                    position: robot.start,
+                    heading: u.heading,
+                },
+                0.0,
+                &mut observe,
+            ),
+            None => sim.run_observed(Start::from(robot.start), &mut observe),
+        }
+        .map_err(|e| fail(e.into()))?;
         let summary = RunSummary::of(&record, self.params.lyapunov_rtol);
         Ok(RobotRun {
             index,
@@ -209,5 +223,22 @@ fn controller(
             }
         }
         RobotModel::Dynamic => Dynamic::new(robot.gain, robot.mass, robot.damping)?.into(),
+        RobotModel::Unicycle => {
+            let spec = robot.unicycle.ok_or(control::ControlError {
+                name: "unicycle",
+                value: f64::NAN,
+                requirement: "given for a unicycle robot",
+            })?;
+            let mut law = Unicycle::new(spec.max_speed, spec.max_turn_rate)?
+                .reversing(spec.reverse)
+                .with_handover_radius(4.0 * slowdown_radius)?;
+            if let Some(a) = spec.max_acceleration {
+                law = law.with_max_acceleration(a)?;
+            }
+            if let Some(h) = spec.final_heading {
+                law = law.with_final_heading(h)?;
+            }
+            law.into()
+        }
     })
 }

@@ -10,7 +10,7 @@
 
 use crate::C64;
 use crate::transform::{
-    BoundaryRole, Disk, EvalError, Location, MapValue, SphereWorld, Transformation,
+    BoundaryRole, Disk, EvalError, Location, MapJet, MapValue, SphereWorld, Transformation,
 };
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -70,6 +70,14 @@ impl Transformation for IdentityMap {
         Ok(MapValue {
             w: z,
             dw: C64::new(1.0, 0.0),
+        })
+    }
+    fn eval2(&self, z: C64) -> Result<MapJet, EvalError> {
+        let v = self.eval(z)?;
+        Ok(MapJet {
+            w: v.w,
+            dw: v.dw,
+            d2w: C64::new(0.0, 0.0),
         })
     }
     fn sphere_world(&self) -> &SphereWorld {
@@ -135,6 +143,16 @@ impl Transformation for EccentricAnnulus {
         Ok(MapValue {
             w: (z - self.lambda) / den,
             dw: (1.0 - self.lambda * self.lambda) / (den * den),
+        })
+    }
+    /// T″ = 2λ(1 − λ²)/(1 − λz)³.
+    fn eval2(&self, z: C64) -> Result<MapJet, EvalError> {
+        let v = self.eval(z)?;
+        let den = 1.0 - self.lambda * z;
+        Ok(MapJet {
+            w: v.w,
+            dw: v.dw,
+            d2w: 2.0 * self.lambda * (1.0 - self.lambda * self.lambda) / (den * den * den),
         })
     }
     fn sphere_world(&self) -> &SphereWorld {
@@ -241,6 +259,15 @@ impl Transformation for QuadraticImage {
             dw: 1.0 / (1.0 + 2.0 * self.a * w),
         })
     }
+    /// T′ = 1/P′(T) = 1/(1 + 2aT), so T″ = −2a T′³.
+    fn eval2(&self, z: C64) -> Result<MapJet, EvalError> {
+        let v = self.eval(z)?;
+        Ok(MapJet {
+            w: v.w,
+            dw: v.dw,
+            d2w: -2.0 * self.a * v.dw * v.dw * v.dw,
+        })
+    }
     fn sphere_world(&self) -> &SphereWorld {
         &self.world
     }
@@ -277,6 +304,10 @@ impl<T: Transformation> Transformation for CountingMap<T> {
     fn eval(&self, z: C64) -> Result<MapValue, EvalError> {
         self.evals.fetch_add(1, Ordering::Relaxed);
         self.inner.eval(z)
+    }
+    fn eval2(&self, z: C64) -> Result<MapJet, EvalError> {
+        self.evals.fetch_add(1, Ordering::Relaxed);
+        self.inner.eval2(z)
     }
     fn sphere_world(&self) -> &SphereWorld {
         self.inner.sphere_world()

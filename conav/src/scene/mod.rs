@@ -49,6 +49,16 @@
 //! damping = 3.2         # λ ≥ 0, dynamic only, default 1
 //! speed = 0.5           # kinematic only, optional: speed-normalised law at this speed
 //!
+//! [[robots]]            # a differential-drive robot
+//! model = "unicycle"
+//! start = [1.0, 0.6]
+//! heading = 3.14        # θ (radians), default 0
+//! max_speed = 0.5       # |v| limit, default 0.5
+//! max_turn_rate = 2.0   # |ω| limit (rad/s), default 2
+//! max_acceleration = 1  # optional |v̇| limit
+//! reverse = false       # may drive backwards, default false
+//! final_heading = 0.0   # optional: arrive with this heading (radians)
+//!
 //! [simulation]          # optional
 //! t_max = 200.0         # default 200
 //! goal_tolerance = 1e-6 # default 1e-6
@@ -82,6 +92,7 @@ pub use model::{
     DEFAULT_DAMPING, DEFAULT_GAIN, DEFAULT_GOAL_TOLERANCE, DEFAULT_K, DEFAULT_MASS, DEFAULT_T_MAX,
     MAX_NODES, MIN_NODES, NavigationSpec, RobotModel, RobotSpec, Scene, SimulationSpec,
 };
+pub use model::{DEFAULT_MAX_SPEED, DEFAULT_MAX_TURN_RATE, UnicycleSpec};
 pub use occupancy_file::{
     DEFAULT_FREE_THRESH, DEFAULT_OCCUPIED_THRESH, OccupancyFileError, OccupancyFileProblem,
     load_occupancy_map,

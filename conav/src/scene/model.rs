@@ -78,6 +78,8 @@ pub enum RobotModel {
     Kinematic,
     /// m ẍ = −K conj(T′(x)) ∇φ(T(x)) − λ ẋ.
     Dynamic,
+    /// Differential drive: ẋ = v e^{iθ}, θ̇ = ω ([`crate::control::unicycle`]).
+    Unicycle,
 }
 
 impl RobotModel {
@@ -86,6 +88,7 @@ impl RobotModel {
         match self {
             RobotModel::Kinematic => "kinematic",
             RobotModel::Dynamic => "dynamic",
+            RobotModel::Unicycle => "unicycle",
         }
     }
 }
@@ -104,6 +107,30 @@ pub struct RobotSpec {
     pub damping: f64,
     /// Kinematic robots only: drive with the speed-normalised law at this speed > 0.
     pub speed: Option<f64>,
+    /// Unicycle robots: heading, limits, direction and final heading (`None` otherwise).
+    pub unicycle: Option<UnicycleSpec>,
+}
+
+/// Default top speed of a unicycle (`max_speed`, workspace units per second).
+pub const DEFAULT_MAX_SPEED: f64 = 0.5;
+/// Default turn-rate limit of a unicycle (`max_turn_rate`, rad/s).
+pub const DEFAULT_MAX_TURN_RATE: f64 = 2.0;
+
+/// The unicycle part of a `[[robots]]` entry with `model = "unicycle"`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UnicycleSpec {
+    /// Initial heading θ (`heading`, radians; default 0: facing +x).
+    pub heading: f64,
+    /// |v| ≤ this (`max_speed` > 0, default [`DEFAULT_MAX_SPEED`]).
+    pub max_speed: f64,
+    /// |ω| ≤ this (`max_turn_rate` > 0, default [`DEFAULT_MAX_TURN_RATE`]).
+    pub max_turn_rate: f64,
+    /// |v̇| ≤ this (`max_acceleration` > 0; default none).
+    pub max_acceleration: Option<f64>,
+    /// May drive backwards (`reverse`, default false).
+    pub reverse: bool,
+    /// Arrive with this heading (`final_heading`, radians; default: any).
+    pub final_heading: Option<f64>,
 }
 
 /// `[simulation]`: limits of the trajectory integration.
@@ -312,6 +339,7 @@ fn to_robot(
     let model = match robot.model {
         ModelName::Kinematic => RobotModel::Kinematic,
         ModelName::Dynamic => RobotModel::Dynamic,
+        ModelName::Unicycle => RobotModel::Unicycle,
     };
     let only_for = |name: &str, value: Option<f64>, allowed: RobotModel| match value {
         Some(_) if model != allowed => Err(SceneProblem::NotForModel {
@@ -324,6 +352,46 @@ fn to_robot(
     only_for("mass", robot.mass, RobotModel::Dynamic)?;
     only_for("damping", robot.damping, RobotModel::Dynamic)?;
     only_for("speed", robot.speed, RobotModel::Kinematic)?;
+    for (name, value) in [
+        ("heading", robot.heading),
+        ("max_speed", robot.max_speed),
+        ("max_turn_rate", robot.max_turn_rate),
+        ("max_acceleration", robot.max_acceleration),
+        ("final_heading", robot.final_heading),
+        ("reverse", robot.reverse.map(f64::from)),
+    ] {
+        only_for(name, value, RobotModel::Unicycle)?;
+    }
+    if model == RobotModel::Unicycle && robot.gain.is_some() {
+        return Err(SceneProblem::NotForModel {
+            field: field("gain"),
+            allowed: "kinematic and dynamic",
+            model: model.name(),
+        });
+    }
+    let unicycle = match model {
+        RobotModel::Unicycle => Some(UnicycleSpec {
+            heading: finite(&field("heading"), robot.heading.unwrap_or(0.0))?,
+            max_speed: positive(
+                &field("max_speed"),
+                robot.max_speed.unwrap_or(DEFAULT_MAX_SPEED),
+            )?,
+            max_turn_rate: positive(
+                &field("max_turn_rate"),
+                robot.max_turn_rate.unwrap_or(DEFAULT_MAX_TURN_RATE),
+            )?,
+            max_acceleration: robot
+                .max_acceleration
+                .map(|a| positive(&field("max_acceleration"), a))
+                .transpose()?,
+            reverse: robot.reverse.unwrap_or(false),
+            final_heading: robot
+                .final_heading
+                .map(|h| finite(&field("final_heading"), h))
+                .transpose()?,
+        }),
+        _ => None,
+    };
     let damping = robot.damping.unwrap_or(DEFAULT_DAMPING);
     finite(&field("damping"), damping)?;
     in_range(&field("damping"), damping, damping >= 0.0, "must be ≥ 0")?;
@@ -337,6 +405,7 @@ fn to_robot(
             .speed
             .map(|s| positive(&field("speed"), s))
             .transpose()?,
+        unicycle,
     })
 }
 

@@ -107,6 +107,7 @@ pub(crate) struct NavigationTable {
 pub(crate) enum ModelName {
     Kinematic,
     Dynamic,
+    Unicycle,
 }
 
 /// `[[robots]]`.
@@ -119,6 +120,13 @@ pub(crate) struct RobotTable {
     pub mass: Option<f64>,
     pub damping: Option<f64>,
     pub speed: Option<f64>,
+    /// Unicycle robots: initial heading θ (radians).
+    pub heading: Option<f64>,
+    pub max_speed: Option<f64>,
+    pub max_turn_rate: Option<f64>,
+    pub max_acceleration: Option<f64>,
+    pub reverse: Option<bool>,
+    pub final_heading: Option<f64>,
 }
 
 /// `[simulation]`.

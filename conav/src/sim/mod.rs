@@ -14,5 +14,5 @@ pub mod run;
 
 pub use observer::{Flow, NoObserver, Observer, Progress};
 pub use params::SimParams;
-pub use record::{RunRecord, Sample, SimError, Start, StopReason};
+pub use record::{PoseSample, RunRecord, Sample, SimError, Start, StopReason};
 pub use run::Simulator;

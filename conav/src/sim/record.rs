@@ -35,6 +35,17 @@ pub struct Sample {
     pub lyapunov: f64,
 }
 
+/// A unicycle's heading and commands at one sample (beside [`Sample`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PoseSample {
+    /// Heading θ (radians, not wrapped: the integrated angle).
+    pub theta: f64,
+    /// Forward speed v.
+    pub v: f64,
+    /// Turn rate ω.
+    pub omega: f64,
+}
+
 /// Why a run ended (normally).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum StopReason {
@@ -72,6 +83,8 @@ pub struct RunRecord {
     pub evaluations: usize,
     /// The start and every accepted step.
     pub samples: Vec<Sample>,
+    /// For a unicycle, θ, v, ω at each of `samples`; empty for point robots.
+    pub poses: Vec<PoseSample>,
 }
 
 impl RunRecord {
@@ -116,6 +129,10 @@ pub enum SimError {
         x = .velocity.re, y = .velocity.im
     )]
     VelocityForKinematic { velocity: C64 },
+    #[error("a unicycle starts from a pose: use Simulator::run_pose (position and heading)")]
+    NeedsPose,
+    #[error("only a unicycle starts from a pose: use Simulator::run for point robots")]
+    PoseForPointRobot,
     #[error(
         "step size underflow at t = {t}, x = ({x}, {y}): step {h:e} below min_step after {rejections} rejections in a row",
         x = .x.re, y = .x.im

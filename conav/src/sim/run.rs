@@ -15,9 +15,9 @@
 use super::dopri::{self, ERROR_EXPONENT, Tolerance};
 use super::observer::{Flow, NoObserver, Observer, Progress};
 use super::params::SimParams;
-use super::record::{RunRecord, Sample, SimError, Start, StopReason};
+use super::record::{PoseSample, RunRecord, Sample, SimError, Start, StopReason};
 use crate::C64;
-use crate::control::{Dynamic, Kinematic, RobotModel};
+use crate::control::{Dynamic, Kinematic, Pose, RobotModel, UnicycleLaw};
 use crate::navigation::PulledBack;
 use crate::transform::{BoundaryRole, EvalError, Location, Transformation};
 
@@ -74,13 +74,143 @@ impl<'n, 'a, T: Transformation + ?Sized> Simulator<'n, 'a, T> {
                 drive(k, self.nav, &self.params, start, observer)
             }
             RobotModel::Dynamic(d) => drive(d, self.nav, &self.params, start, observer),
+            RobotModel::Unicycle(_) => Err(SimError::NeedsPose),
         }
+    }
+
+    /// One run of a unicycle from `pose`, moving at `speed` (must be 0 without an acceleration
+    /// limit: the speed is then the law's); the record's `poses` hold θ, v, ω per sample.
+    pub fn run_pose(&self, pose: Pose, speed: f64) -> Result<RunRecord, SimError> {
+        self.run_pose_observed(pose, speed, &mut NoObserver)
+    }
+
+    /// [`Simulator::run_pose`], reporting progress to `observer`.
+    pub fn run_pose_observed(
+        &self,
+        pose: Pose,
+        speed: f64,
+        observer: &mut dyn Observer,
+    ) -> Result<RunRecord, SimError> {
+        let RobotModel::Unicycle(u) = &self.robot else {
+            return Err(SimError::PoseForPointRobot);
+        };
+        if !(pose.heading.is_finite() && speed.is_finite()) {
+            return Err(SimError::NotFinite {
+                t: 0.0,
+                x: pose.position,
+            });
+        }
+        if u.max_acceleration().is_none() && speed != 0.0 {
+            return Err(SimError::VelocityForKinematic {
+                velocity: C64::from_polar(speed, pose.heading),
+            });
+        }
+        if self.nav.map().locate(pose.position) != Location::Inside {
+            return Err(SimError::StartNotInside {
+                start: pose.position,
+                location: self.nav.map().locate(pose.position),
+            });
+        }
+        let law = u.bind(self.nav).map_err(SimError::StartEval)?;
+        let model = UnicycleRun {
+            law,
+            heading: pose.heading,
+            speed,
+        };
+        let start = Start {
+            position: pose.position,
+            velocity: C64::from_polar(speed, pose.heading),
+        };
+        drive(&model, self.nav, &self.params, start, observer)
+    }
+}
+
+/// A unicycle law with its initial heading and speed, as a first-order system on
+/// y = [x + iy, θ + i v] (v is a state only with an acceleration limit; otherwise Im y₁ stays 0
+/// and v is the law's).
+struct UnicycleRun<'n, 'a, T: Transformation + ?Sized> {
+    law: UnicycleLaw<'n, PulledBack<'a, T>>,
+    heading: f64,
+    speed: f64,
+}
+
+/// Rate at which a speed-limited v follows the law: the acceleration limit is reached for a
+/// speed error of 5 % of the top speed.
+const SPEED_FOLLOW: f64 = 0.05;
+
+impl<T: Transformation + ?Sized> Model<2> for UnicycleRun<'_, '_, T> {
+    fn state(&self, start: Start) -> [C64; 2] {
+        [start.position, C64::new(self.heading, self.speed)]
+    }
+    fn position(y: &[C64; 2]) -> C64 {
+        y[0]
+    }
+    fn velocity(_: &[C64; 2], f: &[C64; 2]) -> C64 {
+        f[0]
+    }
+    #[inline]
+    fn rhs<U: Transformation + ?Sized>(
+        &self,
+        _: &PulledBack<'_, U>,
+        y: &[C64; 2],
+    ) -> Result<([C64; 2], f64), EvalError> {
+        let pose = Pose {
+            position: y[0],
+            heading: y[1].re,
+        };
+        let c = self.law.law(pose)?;
+        let u = self.law.unicycle();
+        let (v, dv) = match u.max_acceleration() {
+            None => (c.v, 0.0),
+            Some(a) => {
+                let v = y[1].im;
+                let k = a / (SPEED_FOLLOW * u.max_speed());
+                (v, (k * (c.v - v)).clamp(-a, a))
+            }
+        };
+        Ok((
+            [
+                v * C64::from_polar(1.0, pose.heading),
+                C64::new(c.omega, dv),
+            ],
+            c.phi,
+        ))
+    }
+    fn lyapunov(&self, phi: f64, y: &[C64; 2]) -> f64 {
+        match self.law.handover() {
+            Some(ho) if (y[0] - self.law.goal()).norm() <= ho.radius => {
+                ho.level * ((y[0] - self.law.goal()).norm() / ho.radius).powi(2)
+            }
+            _ => phi,
+        }
+    }
+    fn arrived(&self, y: &[C64; 2], _: C64, params: &SimParams) -> bool {
+        let pose = Pose {
+            position: y[0],
+            heading: y[1].re,
+        };
+        self.law.arrived(pose, params.goal_tolerance)
+            && (self.law.unicycle().max_acceleration().is_none()
+                || y[1].im.abs() <= params.velocity_tolerance)
+    }
+    fn at_rest(&self, y: &[C64; 2], f: &[C64; 2], params: &SimParams) -> bool {
+        f[0].norm() <= params.velocity_tolerance
+            && f[1].re.abs() <= params.velocity_tolerance
+            && y[1].im.abs() <= params.velocity_tolerance
+    }
+    fn pose(&self, y: &[C64; 2], f: &[C64; 2]) -> Option<PoseSample> {
+        let theta = y[1].re;
+        Some(PoseSample {
+            theta,
+            v: (f[0] * C64::from_polar(1.0, -theta)).re,
+            omega: f[1].re,
+        })
     }
 }
 
 /// A robot model as a first-order system y′ = f(y) with N complex components.
 trait Model<const N: usize> {
-    fn state(start: Start) -> [C64; N];
+    fn state(&self, start: Start) -> [C64; N];
     fn position(y: &[C64; N]) -> C64;
     fn velocity(y: &[C64; N], f: &[C64; N]) -> C64;
     /// f(y) and φ̃ at the position.
@@ -90,15 +220,19 @@ trait Model<const N: usize> {
         y: &[C64; N],
     ) -> Result<([C64; N], f64), EvalError>;
     fn lyapunov(&self, phi: f64, y: &[C64; N]) -> f64;
-    fn arrived(y: &[C64; N], goal: C64, params: &SimParams) -> bool;
+    fn arrived(&self, y: &[C64; N], goal: C64, params: &SimParams) -> bool;
     /// Whether a flat Lyapunov function means the robot is stuck: always for the kinematic
     /// model (V̇ = −sK|∇φ̃|²); for the dynamic one only at rest (V̇ = −λ|ẋ|² says nothing
-    /// when λ = 0).
-    fn at_rest(y: &[C64; N], params: &SimParams) -> bool;
+    /// when λ = 0); for a unicycle only when it neither moves nor turns.
+    fn at_rest(&self, y: &[C64; N], f: &[C64; N], params: &SimParams) -> bool;
+    /// θ, v, ω of a unicycle (`None` for point robots).
+    fn pose(&self, _y: &[C64; N], _f: &[C64; N]) -> Option<PoseSample> {
+        None
+    }
 }
 
 impl Model<1> for Kinematic {
-    fn state(start: Start) -> [C64; 1] {
+    fn state(&self, start: Start) -> [C64; 1] {
         [start.position]
     }
     fn position(y: &[C64; 1]) -> C64 {
@@ -119,16 +253,16 @@ impl Model<1> for Kinematic {
     fn lyapunov(&self, phi: f64, _: &[C64; 1]) -> f64 {
         phi
     }
-    fn arrived(y: &[C64; 1], goal: C64, params: &SimParams) -> bool {
+    fn arrived(&self, y: &[C64; 1], goal: C64, params: &SimParams) -> bool {
         (y[0] - goal).norm() <= params.goal_tolerance
     }
-    fn at_rest(_: &[C64; 1], _: &SimParams) -> bool {
+    fn at_rest(&self, _: &[C64; 1], _: &[C64; 1], _: &SimParams) -> bool {
         true
     }
 }
 
 impl Model<2> for Dynamic {
-    fn state(start: Start) -> [C64; 2] {
+    fn state(&self, start: Start) -> [C64; 2] {
         [start.position, start.velocity]
     }
     fn position(y: &[C64; 2]) -> C64 {
@@ -149,10 +283,10 @@ impl Model<2> for Dynamic {
     fn lyapunov(&self, phi: f64, y: &[C64; 2]) -> f64 {
         self.energy(phi, y[1])
     }
-    fn arrived(y: &[C64; 2], goal: C64, params: &SimParams) -> bool {
-        (y[0] - goal).norm() <= params.goal_tolerance && Self::at_rest(y, params)
+    fn arrived(&self, y: &[C64; 2], goal: C64, params: &SimParams) -> bool {
+        (y[0] - goal).norm() <= params.goal_tolerance && y[1].norm() <= params.velocity_tolerance
     }
-    fn at_rest(y: &[C64; 2], params: &SimParams) -> bool {
+    fn at_rest(&self, y: &[C64; 2], _: &[C64; 2], params: &SimParams) -> bool {
         y[1].norm() <= params.velocity_tolerance
     }
 }
@@ -198,7 +332,7 @@ fn drive<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
             });
         }
     }
-    let mut y = M::state(start);
+    let mut y = model.state(start);
     if !is_finite(&y) {
         return Err(SimError::NotFinite { t: 0.0, x: x0 });
     }
@@ -236,6 +370,7 @@ fn drive<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
         phi,
         lyapunov: v0,
     }];
+    let mut poses: Vec<PoseSample> = model.pose(&y, &f).into_iter().collect();
     let tol = Tolerance {
         rtol: params.rtol,
         atol: params.atol,
@@ -249,7 +384,7 @@ fn drive<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
     let mut stalled = false;
 
     let stop = loop {
-        if M::arrived(&y, goal, params) {
+        if model.arrived(&y, goal, params) {
             break StopReason::GoalReached;
         }
         if stalled {
@@ -351,6 +486,7 @@ fn drive<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
             phi,
             lyapunov,
         });
+        poses.extend(model.pose(&y, &f));
         accepted += 1;
         let mut factor = if trial.error == 0.0 {
             5.0
@@ -370,7 +506,7 @@ fn drive<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
         let since = samples.partition_point(|s| s.t <= t - params.stall_window);
         let n = samples.len();
         stalled = (x - goal).norm() > params.goal_tolerance
-            && M::at_rest(&y, params)
+            && model.at_rest(&y, &f, params)
             && ((since > 0 && flat(samples[since - 1].lyapunov))
                 || (n > params.stall_steps && flat(samples[n - 1 - params.stall_steps].lyapunov)));
 
@@ -400,6 +536,7 @@ fn drive<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
         unsafe_steps,
         evaluations,
         samples,
+        poses,
     })
 }
 

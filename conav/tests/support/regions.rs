@@ -73,6 +73,19 @@ impl ExactMap {
         }
     }
 
+    /// φ″(w).
+    pub fn d2f(&self, w: C64) -> C64 {
+        match self {
+            ExactMap::Quadratic(a) => 2.0 * a,
+            ExactMap::PoleSum { unit, terms } => {
+                unit * terms
+                    .iter()
+                    .map(|&(c, r, e)| 2.0 * e * r * r / ((w - c) * (w - c) * (w - c)))
+                    .sum::<C64>()
+            }
+        }
+    }
+
     /// The image z_c = φ(0) of the centre.
     pub fn center(&self) -> C64 {
         self.f(C64::new(0.0, 0.0))
