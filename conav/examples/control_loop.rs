@@ -7,7 +7,7 @@
 //! cargo run --release -p conav --example control_loop [scene.toml]
 //! ```
 //!
-//! Prints the map build, then every 2 s of robot time the state and command of a kinematic
+//! Prints the map build, then every 5 s of robot time the state and command of a kinematic
 //! (speed-normalised, speed-limited) and a unicycle robot (forward-only, |v| ≤ 0.4, |ω| ≤ 1.5,
 //! |v̇| ≤ 1, final heading π/2), and the time each control call took.
 
@@ -62,7 +62,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut speed = 0.0;
         let mut worst = 0.0f64;
         let mut total = 0.0f64;
-        let steps = 40_000;
+        let steps = 25_000;
         for step in 0..=steps {
             let state = if *name == "unicycle" {
                 RobotState::Pose { pose, speed }
@@ -74,7 +74,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let took = t0.elapsed().as_secs_f64();
             worst = worst.max(took);
             total += took;
-            if step % 2000 == 0 {
+            if step % 5000 == 0 {
                 let at = if *name == "unicycle" {
                     pose.position
                 } else {
