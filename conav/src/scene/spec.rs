@@ -135,6 +135,7 @@ pub(crate) enum LawName {
 pub(crate) enum ModelName {
     Kinematic,
     Dynamic,
+    Unicycle,
 }
 
 /// `[[robots]]`.
@@ -148,6 +149,13 @@ pub(crate) struct RobotTable {
     pub damping: Option<f64>,
     pub speed: Option<f64>,
     pub law: Option<LawName>,
+    /// Unicycle robots: initial heading θ (radians).
+    pub heading: Option<f64>,
+    pub max_speed: Option<f64>,
+    pub max_turn_rate: Option<f64>,
+    pub max_acceleration: Option<f64>,
+    pub reverse: Option<bool>,
+    pub final_heading: Option<f64>,
 }
 
 /// `[simulation]`.
