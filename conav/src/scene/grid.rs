@@ -7,7 +7,7 @@ use super::error::SceneProblem;
 use super::spec::WorkspaceTable;
 use crate::C64;
 use crate::geometry::Region;
-use crate::occupancy::{FreeSpaceParams, GridParams, GridWorkspace, grid_workspace};
+use crate::occupancy::{FreeSpaceParams, GridParams, GridWorkspace, OccupancyGrid, grid_workspace};
 use std::path::Path;
 
 /// The region of the grid map at `map` for a robot of radius `robot_radius` (0: a point),
@@ -19,6 +19,23 @@ pub(crate) fn grid_region(
     seeds: &[(String, C64)],
 ) -> Result<(Region, GridWorkspace), SceneProblem> {
     let grid = super::load_occupancy_map(map).map_err(SceneProblem::OccupancyFile)?;
+    grid_region_of(
+        &grid,
+        &map.display().to_string(),
+        workspace,
+        robot_radius,
+        seeds,
+    )
+}
+
+/// [`grid_region`] for a grid already in memory, named `map` in messages.
+pub(crate) fn grid_region_of(
+    grid: &OccupancyGrid,
+    map: &str,
+    workspace: &WorkspaceTable,
+    robot_radius: f64,
+    seeds: &[(String, C64)],
+) -> Result<(Region, GridWorkspace), SceneProblem> {
     let mut params = GridParams {
         smoothing: workspace.smoothing,
         free_space: FreeSpaceParams::default(),
@@ -32,10 +49,10 @@ pub(crate) fn grid_region(
             })?;
     }
     let describe = |error| SceneProblem::Occupancy {
-        map: map.display().to_string(),
+        map: map.to_string(),
         error,
     };
-    let space = grid_workspace(&grid, robot_radius, seeds, &params).map_err(describe)?;
+    let space = grid_workspace(grid, robot_radius, seeds, &params).map_err(describe)?;
     let region = space
         .region("occupancy contour")
         .map_err(SceneProblem::Geometry)?;

@@ -7,13 +7,13 @@
 //! every robot start strictly inside the workspace.
 
 use super::error::{SceneError, SceneProblem};
-use super::grid::grid_region;
+use super::grid::{grid_region, grid_region_of};
 use super::grown::grown_region;
 use super::shapes::to_shape;
 use super::spec::{ModelName, RobotTable, SceneFile, ShapeTable, parse_table};
 use crate::C64;
 use crate::geometry::{BoundaryName, Region};
-use crate::occupancy::GridWorkspace;
+use crate::occupancy::{GridWorkspace, OccupancyGrid};
 use crate::transform::{BoundaryRole, Location};
 use std::path::Path;
 
@@ -150,7 +150,22 @@ impl Scene {
         source_name: &str,
         base: &Path,
     ) -> Result<Self, SceneError> {
-        Self::parse(text, base).map_err(|problem| SceneError {
+        Self::parse(text, base, None).map_err(|problem| SceneError {
+            source_name: source_name.to_string(),
+            problem: Box::new(problem),
+        })
+    }
+
+    /// Parses and validates scene text whose `[workspace] occupancy_map` is `grid`, a map
+    /// already in memory (e.g. a ROS `nav_msgs/OccupancyGrid` message): the text's
+    /// `occupancy_map` value only names the grid in messages. Everything else — robot radius,
+    /// smoothing, goal, robots — is read and checked as for a map file.
+    pub fn from_toml_with_grid(
+        text: &str,
+        source_name: &str,
+        grid: &OccupancyGrid,
+    ) -> Result<Self, SceneError> {
+        Self::parse(text, Path::new("."), Some(grid)).map_err(|problem| SceneError {
             source_name: source_name.to_string(),
             problem: Box::new(problem),
         })
@@ -161,7 +176,11 @@ impl Scene {
         name_in(&self.region, role)
     }
 
-    fn parse(text: &str, base: &Path) -> Result<Self, SceneProblem> {
+    fn parse(
+        text: &str,
+        base: &Path,
+        in_memory: Option<&OccupancyGrid>,
+    ) -> Result<Self, SceneProblem> {
         let file: SceneFile =
             toml::from_str(text).map_err(|e| SceneProblem::Syntax(e.to_string()))?;
         let shape = |raw, field: &str| {
@@ -180,6 +199,13 @@ impl Scene {
             .map(|(i, raw)| parse_table::<RobotTable>(raw, &format!("robots[{i}]"), text))
             .collect::<Result<Vec<_>, _>>()?;
         let seeds = seeds(&file, &robot_tables)?;
+        if in_memory.is_some() && file.workspace.occupancy_map.is_none() {
+            return Err(SceneProblem::Conflict {
+                message: "a scene on an in-memory grid needs `occupancy_map` (naming the grid) \
+                          in [workspace]"
+                    .to_string(),
+            });
+        }
         let (region, occupancy) = match (&file.workspace.boundary, &file.workspace.occupancy_map) {
             (Some(boundary), None) => {
                 let outer = shape(boundary, "workspace.boundary")?;
@@ -205,12 +231,11 @@ impl Scene {
                             .to_string(),
                     });
                 }
-                let (region, grid) = grid_region(
-                    &base.join(map),
-                    &file.workspace,
-                    robot_radius.unwrap_or(0.0),
-                    &seeds,
-                )?;
+                let r = robot_radius.unwrap_or(0.0);
+                let (region, grid) = match in_memory {
+                    Some(grid) => grid_region_of(grid, map, &file.workspace, r, &seeds)?,
+                    None => grid_region(&base.join(map), &file.workspace, r, &seeds)?,
+                };
                 (region, Some(Box::new(grid)))
             }
             _ => {

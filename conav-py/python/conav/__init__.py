@@ -1,0 +1,73 @@
+"""conav — conformal navigation transformations for robot navigation in 2-D workspaces.
+
+A workspace (a bounded region with M smooth obstacles) is mapped conformally onto a sphere
+world (the unit disk minus M disks); a Koditschek–Rimon navigation function pulled back
+through the map drives kinematic and dynamic robots to a goal without touching an obstacle.
+This package is the Rust library itself, compiled (PyO3); arrays are evaluated in parallel in
+Rust with the GIL released.
+
+Typical use::
+
+    import numpy as np, conav
+    scene = conav.Scene.load("scenes/paper-fig2.toml")
+    T = conav.Map.build(scene)               # the expensive solve, once
+    w, dw = T(np.array([0.1 + 0.2j, -0.3j])) # T and T′ at any array of points
+    nav = T.navigation()                     # φ∘T for the scene's goal
+    u = conav.Kinematic(nav).command(0.1 + 0.2j)
+    sim = conav.simulate(scene, T)           # the scene's robots, as numpy arrays
+
+Points are complex numbers or arrays (any shape), or real arrays of shape (..., 2); answers
+come back in the same form. A point outside the workspace or not finite raises
+``conav.EvalError`` (or gives NaN answers with ``errors="nan"``). Every error conav raises is a
+``conav.Error``; bad array shapes and dtypes raise ``ValueError`` / ``TypeError``.
+"""
+
+from ._conav import (
+    INSIDE,
+    MAX_EXPONENT,
+    ON_BOUNDARY,
+    OUTSIDE,
+    ControlError,
+    Dynamic,
+    Error,
+    EvalError,
+    InverseError,
+    Kinematic,
+    Map,
+    MapError,
+    Navigation,
+    NavigationError,
+    Run,
+    Scene,
+    SceneError,
+    Simulation,
+    SimulationError,
+    SphereNavigation,
+    __version__,
+    simulate,
+)
+
+__all__ = [
+    "ControlError",
+    "Dynamic",
+    "Error",
+    "EvalError",
+    "INSIDE",
+    "InverseError",
+    "Kinematic",
+    "MAX_EXPONENT",
+    "Map",
+    "MapError",
+    "Navigation",
+    "NavigationError",
+    "ON_BOUNDARY",
+    "OUTSIDE",
+    "Run",
+    "Scene",
+    "SceneError",
+    "Simulation",
+    "SimulationError",
+    "SphereNavigation",
+    "__version__",
+    "simulate",
+]

@@ -1,0 +1,281 @@
+"""Type stubs of conav (the classes live in the compiled module conav._conav)."""
+
+from os import PathLike
+from typing import Any, Literal, Optional, Sequence, Tuple, Union, overload
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+INSIDE: int
+"""`Map.locate` code: in the open workspace."""
+ON_BOUNDARY: int
+"""`Map.locate` code: on a boundary (within the location tolerance)."""
+OUTSIDE: int
+"""`Map.locate` code: outside the closed workspace."""
+MAX_EXPONENT: int
+"""The largest exponent k a navigation function accepts."""
+
+Complex = Union[complex, float, int]
+"""A single point x + iy."""
+Points = Union[npt.ArrayLike, complex]
+"""Points: a complex number or array of any shape, or a real array of shape (..., 2)."""
+Errors = Literal["raise", "nan"]
+"""What a point that cannot be evaluated gives: an exception ("raise") or NaN answers."""
+Path = Union[str, PathLike]
+
+class Error(Exception):
+    """Base class of every error conav raises."""
+
+class SceneError(Error):
+    """A scene (TOML text, file or occupancy grid) is malformed or invalid."""
+
+class MapError(Error):
+    """The conformal map could not be built, loaded or saved."""
+
+class EvalError(Error):
+    """A point is outside the workspace or not finite."""
+
+class InverseError(Error):
+    """T⁻¹ failed: the point is outside the sphere world or Newton's method did not converge."""
+
+class NavigationError(Error):
+    """The navigation function could not be built (goal outside the free space, bad k)."""
+
+class ControlError(Error):
+    """An invalid controller parameter (gain, mass, damping, speed)."""
+
+class SimulationError(Error):
+    """A mission could not be set up or a robot's run lost its guarantee."""
+
+class Scene:
+    """A validated scene: workspace, map settings, goal, robots, simulation limits."""
+
+    @staticmethod
+    def load(path: Path) -> Scene:
+        """Reads and validates a scene file (TOML); named files are relative to its folder."""
+    @staticmethod
+    def from_toml(text: str, base_dir: Optional[Path] = None, name: str = "<string>") -> Scene:
+        """Parses and validates scene text; named files are relative to `base_dir`."""
+    @staticmethod
+    def from_occupancy(
+        data: npt.ArrayLike,
+        resolution: float,
+        origin: Sequence[float],
+        *,
+        robot_radius: Optional[float] = None,
+        goal: Optional[Union[Sequence[float], complex]] = None,
+        k: Optional[float] = None,
+        center: Optional[Union[Sequence[float], complex]] = None,
+        robots: Optional[Sequence[dict[str, Any]]] = None,
+        occupied_thresh: float = 0.65,
+        free_thresh: float = 0.196,
+        smoothing: Optional[float] = None,
+        min_speck_cells: Optional[int] = None,
+        tolerance: Optional[float] = None,
+        nodes: Optional[int] = None,
+        t_max: Optional[float] = None,
+        goal_tolerance: Optional[float] = None,
+        name: str = "occupancy grid",
+    ) -> Scene:
+        """A scene on a nav_msgs/OccupancyGrid-shaped (height, width) integer array.
+
+        Row 0 is at `origin` (the bottom of the map); values −1 (unknown) or 0…100 (occupied
+        if value/100 > occupied_thresh, free if < free_thresh, else unknown).
+        """
+    @property
+    def obstacle_count(self) -> int:
+        """Number of obstacles M."""
+    @property
+    def center(self) -> Optional[complex]:
+        """The scene's map centre z_c, or None (the map picks one)."""
+    @property
+    def goal(self) -> Optional[complex]:
+        """The navigation goal, or None without [navigation]."""
+    @property
+    def k(self) -> Optional[float]:
+        """The navigation-function exponent, or None without [navigation]."""
+    @property
+    def robot_radius(self) -> Optional[float]:
+        """The robot radius the workspace was grown by, or None."""
+    @property
+    def robots(self) -> list[dict[str, Any]]:
+        """The robots: model, start (complex), gain, mass, damping, speed."""
+    @property
+    def t_max(self) -> float:
+        """The simulated time limit."""
+    @property
+    def goal_tolerance(self) -> float:
+        """The arrival distance to the goal."""
+    @property
+    def bounding_box(self) -> Tuple[float, float, float, float]:
+        """(xmin, ymin, xmax, ymax) of the workspace."""
+    @property
+    def boundary_names(self) -> list[str]:
+        """Boundary names, outer first: e.g. "obstacles[1] (ellipse)"."""
+    def boundaries(self, n: int = 512) -> list[npt.NDArray[np.complex128]]:
+        """Each boundary sampled at n parameters (outer first), as complex arrays."""
+
+class Map:
+    """The conformal map T: workspace → sphere world, T(z_c) = 0, T′(z_c) > 0."""
+
+    @staticmethod
+    def build(
+        scene: Scene,
+        *,
+        nodes: Optional[int] = None,
+        tolerance: Optional[float] = None,
+        max_sweeps: Optional[int] = None,
+    ) -> Map:
+        """Builds the map of the scene's workspace (GIL released)."""
+    @staticmethod
+    def load(path: Path, scene: Scene) -> Map:
+        """Loads a saved map, checked against the scene's geometry."""
+    def save(self, path: Path) -> None:
+        """Writes the map (versioned JSON with the geometry's fingerprint)."""
+    @property
+    def report(self) -> dict[str, Any]:
+        """The fields of `conav map --json` (without timing)."""
+    def timing(self) -> dict[str, float]:
+        """Median eval/checked_eval/query/inverse times on this machine (ns)."""
+    @property
+    def center(self) -> complex:
+        """The map centre z_c."""
+    @property
+    def circles(self) -> npt.NDArray[np.float64]:
+        """The sphere-world obstacles, (M, 3) rows of (x, y, radius)."""
+    @property
+    def scene(self) -> Scene:
+        """The scene the map belongs to."""
+    @overload
+    def eval(self, z: Complex, *, errors: Errors = "raise") -> Tuple[complex, complex]: ...
+    @overload
+    def eval(self, z: npt.ArrayLike, *, errors: Errors = "raise") -> Tuple[np.ndarray, np.ndarray]: ...
+    def __call__(self, z: Points, *, errors: Errors = "raise") -> Tuple[Any, Any]:
+        """The same as `eval`."""
+    def inverse(self, w: Points, *, errors: Errors = "raise") -> Tuple[Any, Any]:
+        """(T⁻¹(w), (T⁻¹)′(w)) for points of the closed sphere world."""
+    def locate(self, z: Points) -> Tuple[Any, Any]:
+        """(location, boundary) int64 arrays: INSIDE/ON_BOUNDARY/OUTSIDE and 0 outer, i+1 obstacle i, −1."""
+    def navigation(self, goal: Optional[complex] = None, k: Optional[int] = None) -> Navigation:
+        """φ∘T for the goal (default: the scene's) and exponent (default: the scene's, else 6)."""
+
+class Navigation:
+    """The Koditschek–Rimon navigation function pulled back to the workspace, φ∘T."""
+
+    def __init__(self, map: Map, goal: Optional[complex] = None, k: Optional[int] = None) -> None: ...
+    @property
+    def goal(self) -> complex:
+        """The workspace goal."""
+    @property
+    def k(self) -> int:
+        """The exponent k."""
+    @property
+    def goal_image(self) -> complex:
+        """T(goal)."""
+    @property
+    def goal_curvature(self) -> float:
+        """The Hessian of φ∘T at the goal is this times the identity."""
+    @property
+    def map(self) -> Map:
+        """The map T."""
+    @property
+    def sphere(self) -> SphereNavigation:
+        """φ on the sphere world for the goal image."""
+    def value(self, z: Points, *, errors: Errors = "raise") -> Any:
+        """φ∘T at the points (floats of the points' shape)."""
+    def gradient(self, z: Points, *, errors: Errors = "raise") -> Any:
+        """∇(φ∘T) = conj(T′)·∇φ(T), in the points' form."""
+    def eval(self, z: Points, *, errors: Errors = "raise") -> Tuple[Any, Any]:
+        """(value, gradient) from one evaluation of T per point."""
+
+class SphereNavigation:
+    """The Koditschek–Rimon navigation function on a sphere world."""
+
+    def __init__(self, circles: npt.ArrayLike, goal: complex, k: int = 6) -> None: ...
+    @property
+    def goal(self) -> complex:
+        """The goal q_d."""
+    @property
+    def k(self) -> int:
+        """The exponent k."""
+    def value(self, w: Points) -> Any:
+        """φ at the points (1 on and beyond the boundaries; NaN for NaN)."""
+    def gradient(self, w: Points) -> Any:
+        """∇φ in the points' form."""
+    def hessian(self, w: Points) -> npt.NDArray[np.float64]:
+        """[[φ_xx, φ_xy], [φ_xy, φ_yy]]: shape points' shape + (2, 2)."""
+
+class Kinematic:
+    """ẋ = u = −K ∇(φ∘T)(x), optionally speed-normalised."""
+
+    def __init__(
+        self,
+        nav: Navigation,
+        gain: float = 1.0,
+        speed: Optional[float] = None,
+        slowdown_radius: Optional[float] = None,
+    ) -> None: ...
+    @property
+    def gain(self) -> float:
+        """The gain K."""
+    @property
+    def speed(self) -> Optional[float]:
+        """The cruise speed, or None."""
+    def command(self, x: Points, *, errors: Errors = "raise") -> Any:
+        """The velocity command at the position(s) x, in the form of x."""
+
+class Dynamic:
+    """m ẍ = u = −K ∇(φ∘T)(x) − λ ẋ."""
+
+    def __init__(self, nav: Navigation, gain: float = 1.0, mass: float = 1.0, damping: float = 1.0) -> None: ...
+    @property
+    def gain(self) -> float:
+        """The gain K."""
+    @property
+    def mass(self) -> float:
+        """The mass m."""
+    @property
+    def damping(self) -> float:
+        """The damping λ."""
+    def command(self, x: Points, v: Points, *, errors: Errors = "raise") -> Any:
+        """The force at position(s) x and velocity(ies) v (acceleration = force / mass)."""
+
+class Run:
+    """One robot's run: arrays of the samples and the summary."""
+
+    index: int
+    model: str
+    t: npt.NDArray[np.float64]
+    x: npt.NDArray[np.complex128]
+    v: npt.NDArray[np.complex128]
+    phi: npt.NDArray[np.float64]
+    lyapunov: npt.NDArray[np.float64]
+    summary: dict[str, Any]
+    @property
+    def xy(self) -> npt.NDArray[np.float64]:
+        """Positions as (N, 2)."""
+
+class Simulation:
+    """The outcome of `simulate`."""
+
+    runs: list[Run]
+    goal: complex
+    k: int
+    map: Map
+    summary: dict[str, Any]
+    @property
+    def verified(self) -> bool:
+        """Every run reached the goal safely with a non-increasing Lyapunov function."""
+
+def simulate(
+    scene: Scene,
+    map: Optional[Map] = None,
+    *,
+    goal: Optional[complex] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    max_steps: Optional[int] = None,
+) -> Simulation:
+    """Runs the scene's robots to the goal on the map (built if None)."""

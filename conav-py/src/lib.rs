@@ -1,0 +1,47 @@
+//! Python bindings of conav: the `conav._conav` extension module behind the `conav` package
+//! (`conav-py/python/conav`), built by maturin.
+//!
+//! * [`errors`] — `conav.Error` and its subclasses, carrying the library's messages.
+//! * [`points`] — points from Python (complex or (..., 2) real arrays, scalars) and answers
+//!   in the same form; the `errors="raise"|"nan"` policy.
+//! * [`scene`] — `Scene`: files, TOML text, in-memory occupancy grids.
+//! * [`map`] — `Map`: build/load/save, batch T, T′, T⁻¹ and point location.
+//! * [`report`] — `map.report` / `map.timing()` as the dicts of `conav map --json`.
+//! * [`navigation`] — `Navigation` (φ∘T) and `SphereNavigation` (φ with its Hessian).
+//! * [`control`] — `Kinematic` and `Dynamic` controllers: `command(state)`.
+//! * [`simulate`] — `simulate(scene)`: runs as numpy arrays and the summary.
+//! * [`bench`] — private timing helpers for `conav-py/bench` (the Rust side of each number).
+
+pub mod bench;
+pub mod control;
+pub mod errors;
+pub mod map;
+pub mod navigation;
+pub mod points;
+pub mod report;
+pub mod scene;
+pub mod simulate;
+
+use pyo3::prelude::*;
+
+#[pymodule]
+fn _conav(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    errors::register(m)?;
+    m.add_class::<scene::Scene>()?;
+    m.add_class::<map::Map>()?;
+    m.add_class::<navigation::Navigation>()?;
+    m.add_class::<navigation::SphereNavigation>()?;
+    m.add_class::<control::Kinematic>()?;
+    m.add_class::<control::Dynamic>()?;
+    m.add_class::<simulate::Run>()?;
+    m.add_class::<simulate::Simulation>()?;
+    m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(bench::rust_eval_seconds, m)?)?;
+    m.add_function(wrap_pyfunction!(bench::rust_command_seconds, m)?)?;
+    m.add("INSIDE", map::INSIDE)?;
+    m.add("ON_BOUNDARY", map::ON_BOUNDARY)?;
+    m.add("OUTSIDE", map::OUTSIDE)?;
+    m.add("MAX_EXPONENT", conav::navigation::MAX_EXPONENT)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

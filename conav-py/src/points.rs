@@ -1,0 +1,254 @@
+//! Points from Python: a complex scalar, a complex ndarray of any shape, or a real array of
+//! shape (..., 2) (x, y in the last axis); and answers returned in the same form.
+//!
+//! ```text
+//! input                               points            an answer per point comes back as
+//! complex / float / int scalar        1                 a Python complex (or float)
+//! complex64/complex128 array, shape S  prod(S)          complex128 array, shape S
+//! real/integer array, shape S + (2,)   prod(S)          float64 array, shape S + (2,)
+//! anything else array-like            converted by numpy.asarray, then as above
+//! ```
+//!
+//! Every input is copied into Rust memory before the GIL is released, so another Python thread
+//! writing the array meanwhile cannot race with the evaluation (the copy costs ~1 % of an
+//! evaluation). Bad dtypes raise `TypeError`, bad shapes `ValueError`.
+
+use num_complex::Complex64 as C64;
+use numpy::{
+    PyArray1, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyUntypedArray,
+    PyUntypedArrayMethods, dtype as np_dtype,
+};
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyBool, PyComplex, PyFloat, PyInt};
+
+/// How the points were given, and so how answers go back.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Form {
+    /// A Python number.
+    Scalar,
+    /// A complex array of this shape.
+    Complex(Vec<usize>),
+    /// A real array of this shape followed by an axis of length 2.
+    Pairs(Vec<usize>),
+}
+
+/// Points read from Python, flattened in C order.
+pub struct Points {
+    pub zs: Vec<C64>,
+    pub form: Form,
+}
+
+impl Points {
+    /// The shape of the points (without the trailing axis of 2 of a real array).
+    pub fn shape(&self) -> &[usize] {
+        match &self.form {
+            Form::Scalar => &[],
+            Form::Complex(s) | Form::Pairs(s) => s,
+        }
+    }
+
+    /// "points[i, j]" for the flat index `k`, for messages.
+    pub fn describe(&self, what: &str, k: usize) -> String {
+        let shape = self.shape();
+        if shape.is_empty() {
+            return what.to_string();
+        }
+        let mut index = vec![0; shape.len()];
+        let mut rest = k;
+        for (axis, &n) in shape.iter().enumerate().rev() {
+            index[axis] = rest % n.max(1);
+            rest /= n.max(1);
+        }
+        let parts: Vec<String> = index.iter().map(|i| i.to_string()).collect();
+        format!("{what}[{}]", parts.join(", "))
+    }
+}
+
+fn numpy_function<'py>(
+    py: Python<'py>,
+    cell: &'static PyOnceLock<Py<PyAny>>,
+    name: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    let f = cell.get_or_try_init(py, || -> PyResult<_> {
+        Ok(py.import("numpy")?.getattr(name)?.unbind())
+    })?;
+    Ok(f.bind(py).clone())
+}
+
+fn asarray<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    static F: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+    numpy_function(obj.py(), &F, "asarray")?.call1((obj,))
+}
+
+/// `numpy.ascontiguousarray(obj, dtype)`: a copy only when needed.
+fn contiguous<'py>(
+    obj: &Bound<'py, PyAny>,
+    dtype: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    static F: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+    numpy_function(obj.py(), &F, "ascontiguousarray")?.call1((obj, dtype))
+}
+
+/// Reads points from `obj` (see the module documentation); `what` names the argument.
+pub fn read(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Points> {
+    let py = obj.py();
+    if obj.is_instance_of::<PyComplex>()
+        || obj.is_instance_of::<PyFloat>()
+        || (obj.is_instance_of::<PyInt>() && !obj.is_instance_of::<PyBool>())
+    {
+        let z: C64 = obj.extract()?;
+        return Ok(Points {
+            zs: vec![z],
+            form: Form::Scalar,
+        });
+    }
+    // Fast paths: contiguous float64 and complex128 arrays are read without calling numpy.
+    if let Ok(a) = obj.cast::<PyArrayDyn<C64>>()
+        && a.is_c_contiguous()
+    {
+        let ro = a.readonly();
+        return Ok(Points {
+            zs: ro
+                .as_slice()
+                .map_err(|e| PyValueError::new_err(e.to_string()))?
+                .to_vec(),
+            form: Form::Complex(a.shape().to_vec()),
+        });
+    }
+    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>()
+        && a.is_c_contiguous()
+    {
+        let shape = pair_shape(a.shape(), what)?;
+        let ro = a.readonly();
+        let xy = ro
+            .as_slice()
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        return Ok(Points {
+            zs: xy.chunks_exact(2).map(|p| C64::new(p[0], p[1])).collect(),
+            form: Form::Pairs(shape),
+        });
+    }
+    let array = if obj.is_instance_of::<PyUntypedArray>() {
+        obj.clone()
+    } else {
+        asarray(obj).map_err(|e| {
+            PyTypeError::new_err(format!(
+                "{what} must be a complex number, a complex array or a real array of shape (..., 2); numpy could not convert it: {e}"
+            ))
+        })?
+    };
+    let untyped = array.cast::<PyUntypedArray>()?;
+    let kind = untyped.dtype().kind();
+    match kind {
+        b'c' => {
+            let a = contiguous(&array, np_dtype::<C64>(py).as_any())?;
+            read(&a, what)
+        }
+        b'f' | b'i' | b'u' => {
+            pair_shape(untyped.shape(), what)?;
+            let a = contiguous(&array, np_dtype::<f64>(py).as_any())?;
+            read(&a, what)
+        }
+        _ => Err(PyTypeError::new_err(format!(
+            "{what} must be complex or real numbers, got an array of dtype {}",
+            untyped.dtype()
+        ))),
+    }
+}
+
+/// The point shape of a real array: all axes but the last, which must have length 2.
+fn pair_shape(shape: &[usize], what: &str) -> PyResult<Vec<usize>> {
+    match shape.split_last() {
+        Some((2, rest)) => Ok(rest.to_vec()),
+        _ => Err(PyValueError::new_err(format!(
+            "{what}: a real array must have shape (..., 2) (x, y in the last axis), got shape {shape:?}; use a complex array for points x + iy"
+        ))),
+    }
+}
+
+/// Answers (one complex number per point) in the form the points came in: a Python complex,
+/// a complex array of the points' shape, or a real array with a trailing axis of 2.
+pub fn complex_out<'py>(
+    py: Python<'py>,
+    form: &Form,
+    values: Vec<C64>,
+) -> PyResult<Bound<'py, PyAny>> {
+    match form {
+        Form::Scalar => Ok(PyComplex::from_doubles(py, values[0].re, values[0].im).into_any()),
+        Form::Complex(shape) => Ok(PyArray1::from_vec(py, values)
+            .reshape(shape.clone())?
+            .into_any()),
+        Form::Pairs(shape) => {
+            let mut full = shape.clone();
+            full.push(2);
+            let flat: Vec<f64> = values.iter().flat_map(|z| [z.re, z.im]).collect();
+            Ok(PyArray1::from_vec(py, flat).reshape(full)?.into_any())
+        }
+    }
+}
+
+/// Real answers (one per point): a Python float or a float64 array of the points' shape.
+pub fn real_out<'py>(
+    py: Python<'py>,
+    form: &Form,
+    values: Vec<f64>,
+) -> PyResult<Bound<'py, PyAny>> {
+    match form {
+        Form::Scalar => Ok(PyFloat::new(py, values[0]).into_any()),
+        Form::Complex(shape) | Form::Pairs(shape) => Ok(PyArray1::from_vec(py, values)
+            .reshape(shape.clone())?
+            .into_any()),
+    }
+}
+
+/// Answers with `tail` extra axes per point (e.g. (2, 2) Hessians) as a float64 array of
+/// shape points' shape + tail; `values` holds prod(tail) numbers per point.
+pub fn block_out<'py>(
+    py: Python<'py>,
+    form: &Form,
+    values: Vec<f64>,
+    tail: &[usize],
+) -> PyResult<Bound<'py, PyAny>> {
+    let mut full = match form {
+        Form::Scalar => Vec::new(),
+        Form::Complex(shape) | Form::Pairs(shape) => shape.clone(),
+    };
+    full.extend_from_slice(tail);
+    Ok(PyArray1::from_vec(py, values).reshape(full)?.into_any())
+}
+
+/// Integer answers (one per point) as an int64 array of the points' shape (or a Python int).
+pub fn int_out<'py>(py: Python<'py>, form: &Form, values: Vec<i64>) -> PyResult<Bound<'py, PyAny>> {
+    match form {
+        Form::Scalar => Ok(values[0].into_pyobject(py)?.into_any()),
+        Form::Complex(shape) | Form::Pairs(shape) => Ok(PyArray1::from_vec(py, values)
+            .reshape(shape.clone())?
+            .into_any()),
+    }
+}
+
+/// What to do with a point that cannot be evaluated (outside the workspace, not finite).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OnError {
+    /// Raise the error of the first such point in C order (the default).
+    Raise,
+    /// Give NaN answers at that point and go on.
+    Nan,
+}
+
+impl OnError {
+    pub fn parse(text: &str) -> PyResult<OnError> {
+        match text {
+            "raise" => Ok(OnError::Raise),
+            "nan" => Ok(OnError::Nan),
+            other => Err(PyValueError::new_err(format!(
+                "errors must be \"raise\" or \"nan\", got {other:?}"
+            ))),
+        }
+    }
+}
+
+/// The complex NaN of failed points with `errors="nan"`.
+pub const NAN: C64 = C64::new(f64::NAN, f64::NAN);
