@@ -10,6 +10,7 @@
 """
 
 import argparse
+import os
 import pathlib
 import statistics
 import time
@@ -39,15 +40,17 @@ def main():
     xy = np.stack([many.real, many.imag], -1)
 
     T(many)  # warm up (threads, caches)
-    py_c, py_xy = [], []
+    # Interleaved, so a busy machine slows both sides alike.
+    py_c, py_xy, rust = [], [], []
     for _ in range(args.repeats):
         t = time.perf_counter()
         T(many)
         py_c.append(time.perf_counter() - t)
+        rust += _conav._rust_eval_seconds(T, many, 1)
         t = time.perf_counter()
         T(xy)
         py_xy.append(time.perf_counter() - t)
-    rust = _conav._rust_eval_seconds(T, many, args.repeats)
+        rust += _conav._rust_eval_seconds(T, many, 1)
 
     nav = T.navigation()
     kin = conav.Kinematic(nav)
@@ -55,23 +58,22 @@ def main():
     n = 200_000
     for _ in range(1000):
         kin.command(x)
-    cmd = []
+    xa = np.array([x.real, x.imag])
+    cmd, cmd_arr, cmd_rust = [], [], []
     for _ in range(args.repeats):
         t = time.perf_counter()
         for _ in range(n):
             kin.command(x)
         cmd.append((time.perf_counter() - t) / n)
-    cmd_rust = [_conav._rust_command_seconds(kin, x, n) for _ in range(args.repeats)]
-    xa = np.array([x.real, x.imag])
-    cmd_arr = []
-    for _ in range(args.repeats):
+        cmd_rust.append(_conav._rust_command_seconds(kin, x, n))
         t = time.perf_counter()
         for _ in range(n // 4):
             kin.command(xa)
         cmd_arr.append((time.perf_counter() - t) / (n // 4))
 
     med = statistics.median
-    print(f"scene {args.scene}, {len(many)} points, {args.repeats} repeats (medians)")
+    print(f"scene {args.scene}, {len(many)} points, {args.repeats} repeats (medians), "
+          f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     print("| what | Python | Rust | Python / Rust |")
     print("|---|---|---|---|")
     print(f"| map.eval, 10⁶ complex points | {med(py_c) * 1e3:.1f} ms | {med(rust) * 1e3:.1f} ms | {med(py_c) / med(rust):.3f} |")

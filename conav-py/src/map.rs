@@ -314,8 +314,14 @@ impl Map {
     }
 }
 
-/// The library's batch evaluation, split into T and T′ (NaN where a point fails), with the
-/// first failure.
+/// Points per call of the library's batch evaluation: the answers of one block (~40 B each)
+/// stay in cache while they are split into T and T′, instead of a 40 MB vector for 10⁶
+/// points; each block is still spread over every core by `eval_into`.
+const BLOCK: usize = 1 << 14;
+
+/// The library's batch evaluation (`eval_into`, block by block), split into T and T′ (NaN
+/// where a point fails) in parallel too, so the only serial pass over the points is the copy
+/// of the input; with the first failure.
 #[allow(clippy::type_complexity)]
 pub fn eval_split(
     map: &ConformalMap,
@@ -325,24 +331,34 @@ pub fn eval_split(
     Vec<C64>,
     Option<(usize, conav::transform::EvalError)>,
 ) {
-    let mut out = vec![Ok(MapValue { w: NAN, dw: NAN }); zs.len()];
-    map.eval_into(zs, &mut out);
+    use rayon::prelude::*;
+    let mut buf = vec![Ok(MapValue { w: NAN, dw: NAN }); zs.len().min(BLOCK)];
     let mut first_error = None;
-    let mut w = Vec::with_capacity(zs.len());
-    let mut dw = Vec::with_capacity(zs.len());
-    for (k, r) in out.into_iter().enumerate() {
-        match r {
-            Ok(v) => {
-                w.push(v.w);
-                dw.push(v.dw);
-            }
-            Err(e) => {
-                if first_error.is_none() {
-                    first_error = Some((k, e));
+    let mut w = vec![NAN; zs.len()];
+    let mut dw = vec![NAN; zs.len()];
+    for (b, ((block, w), dw)) in zs
+        .chunks(BLOCK)
+        .zip(w.chunks_mut(BLOCK))
+        .zip(dw.chunks_mut(BLOCK))
+        .enumerate()
+    {
+        let out = &mut buf[..block.len()];
+        map.eval_into(block, out);
+        out.par_iter()
+            .zip(w.par_iter_mut())
+            .zip(dw.par_iter_mut())
+            .with_min_len(1024)
+            .for_each(|((r, w), dw)| {
+                if let Ok(v) = r {
+                    *w = v.w;
+                    *dw = v.dw;
                 }
-                w.push(NAN);
-                dw.push(NAN);
-            }
+            });
+        if first_error.is_none()
+            && let Some(k) = out.par_iter().position_first(|r| r.is_err())
+            && let Err(e) = &out[k]
+        {
+            first_error = Some((b * BLOCK + k, e.clone()));
         }
     }
     (w, dw, first_error)

@@ -108,12 +108,13 @@ pub fn read(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Points> {
     if let Ok(a) = obj.cast::<PyArrayDyn<C64>>()
         && a.is_c_contiguous()
     {
-        let ro = a.readonly();
+        // SAFETY: the GIL is held and the slice is copied at once, so no Python code can
+        // write the array meanwhile; this crate never borrows numpy arrays mutably.
+        let zs = unsafe { a.as_slice() }
+            .map_err(|e| PyValueError::new_err(e.to_string()))?
+            .to_vec();
         return Ok(Points {
-            zs: ro
-                .as_slice()
-                .map_err(|e| PyValueError::new_err(e.to_string()))?
-                .to_vec(),
+            zs,
             form: Form::Complex(a.shape().to_vec()),
         });
     }
@@ -121,10 +122,8 @@ pub fn read(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Points> {
         && a.is_c_contiguous()
     {
         let shape = pair_shape(a.shape(), what)?;
-        let ro = a.readonly();
-        let xy = ro
-            .as_slice()
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        // SAFETY: as above (GIL held, copied at once).
+        let xy = unsafe { a.as_slice() }.map_err(|e| PyValueError::new_err(e.to_string()))?;
         return Ok(Points {
             zs: xy.chunks_exact(2).map(|p| C64::new(p[0], p[1])).collect(),
             form: Form::Pairs(shape),
@@ -177,15 +176,26 @@ pub fn complex_out<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     match form {
         Form::Scalar => Ok(PyComplex::from_doubles(py, values[0].re, values[0].im).into_any()),
-        Form::Complex(shape) => Ok(PyArray1::from_vec(py, values)
-            .reshape(shape.clone())?
-            .into_any()),
+        Form::Complex(shape) => shaped(PyArray1::from_vec(py, values), shape),
         Form::Pairs(shape) => {
             let mut full = shape.clone();
             full.push(2);
             let flat: Vec<f64> = values.iter().flat_map(|z| [z.re, z.im]).collect();
-            Ok(PyArray1::from_vec(py, flat).reshape(full)?.into_any())
+            shaped(PyArray1::from_vec(py, flat), &full)
         }
+    }
+}
+
+/// A flat array given `shape` (no reshape call for a 1-D shape: it costs more than a single
+/// control command).
+fn shaped<'py, T: numpy::Element>(
+    flat: Bound<'py, PyArray1<T>>,
+    shape: &[usize],
+) -> PyResult<Bound<'py, PyAny>> {
+    if shape.len() == 1 {
+        Ok(flat.into_any())
+    } else {
+        Ok(flat.reshape(shape.to_vec())?.into_any())
     }
 }
 
@@ -197,9 +207,7 @@ pub fn real_out<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     match form {
         Form::Scalar => Ok(PyFloat::new(py, values[0]).into_any()),
-        Form::Complex(shape) | Form::Pairs(shape) => Ok(PyArray1::from_vec(py, values)
-            .reshape(shape.clone())?
-            .into_any()),
+        Form::Complex(shape) | Form::Pairs(shape) => shaped(PyArray1::from_vec(py, values), shape),
     }
 }
 
