@@ -39,10 +39,14 @@ fn resolved_features(packages: &[&str], edges: &str) -> BTreeMap<String, BTreeSe
 
 #[test]
 fn test_build_reuses_the_release_builds_dependencies() {
-    // `cargo run --release -- demo` builds the default members; `cargo test --release
-    // --workspace` builds every member with its dev-dependencies.
+    // `cargo run --release -- demo` builds the default members; the test command builds every
+    // member but the Python extension (which maturin builds: pyo3's macros turn on syn features
+    // of their own) with its dev-dependencies.
     let normal = resolved_features(&[], "normal,build");
-    let with_dev = resolved_features(&["--workspace"], "normal,build,dev");
+    let with_dev = resolved_features(
+        &["--workspace", "--exclude", "conav-py"],
+        "normal,build,dev",
+    );
     assert!(
         normal.len() > 50,
         "only {} packages resolved: cargo tree's output format changed?",

@@ -99,6 +99,8 @@ fn suggested_t_max(err: &str) -> f64 {
 }
 
 const KINEMATIC: &str = "[[robots]]\nmodel = \"kinematic\"\nstart = [1.0, 0.1]\n";
+/// The same robot on the paper's plain gradient law.
+const PLAIN: &str = "[[robots]]\nmodel = \"kinematic\"\nstart = [1.0, 0.1]\nlaw = \"gradient\"\n";
 
 #[test]
 fn time_limit_names_the_robot_and_a_t_max_that_works() {
@@ -135,25 +137,30 @@ fn time_limit_names_the_robot_and_a_t_max_that_works() {
 fn flat_field_of_the_plain_law_suggests_the_speed_normalised_law() {
     // Behind the obstacle φ∘T is flat near 1 (k = 6): the plain law creeps at |∇φ̃| ≈ 1e-3.
     let dir = temp_dir("flat");
-    let (out, out_dir) = simulate(&dir, "flat", &room("[-0.6, 0.3]", "", KINEMATIC, ""));
+    let (out, out_dir) = simulate(&dir, "flat", &room("[-0.6, 0.3]", "", PLAIN, ""));
     let err = assert_not_arrived(
         &out,
         &out_dir,
         "flat_field",
-        &["robots[0]", "flat field", "|∇φ̃| =", "add `speed = 0.5`"],
+        &[
+            "robots[0]",
+            "flat field",
+            "|∇φ̃| =",
+            "remove its `law = \"gradient\"`",
+        ],
     );
-    let with_speed = KINEMATIC.to_string() + "speed = 0.5\n";
-    assert_arrives(&simulate(&dir, "speed", &room("[-0.6, 0.3]", "", &with_speed, "")).0);
+    assert_arrives(&simulate(&dir, "default", &room("[-0.6, 0.3]", "", KINEMATIC, "")).0);
     // The other way out it names works too.
     let t_max = suggested_t_max(&err);
     let longer = format!("[simulation]\nt_max = {t_max}");
-    assert_arrives(&simulate(&dir, "tmax", &room("[-0.6, 0.3]", "", KINEMATIC, &longer)).0);
+    assert_arrives(&simulate(&dir, "tmax", &room("[-0.6, 0.3]", "", PLAIN, &longer)).0);
 }
 
 #[test]
 fn start_on_a_saddles_stable_manifold_is_told_to_move() {
     let dir = temp_dir("saddle");
-    let on_axis = "[[robots]]\nmodel = \"kinematic\"\nstart = [1.0, 0.0]\n";
+    // The plain law: the normalised one amplifies the rounding off the axis and escapes.
+    let on_axis = "[[robots]]\nmodel = \"kinematic\"\nstart = [1.0, 0.0]\nlaw = \"gradient\"\n";
     let (out, out_dir) = simulate(&dir, "saddle", &room("[0.0, 0.0]", "", on_axis, ""));
     assert_not_arrived(
         &out,
@@ -165,7 +172,7 @@ fn start_on_a_saddles_stable_manifold_is_told_to_move() {
             "move `start` of robots[0]",
         ],
     );
-    let off_axis = "[[robots]]\nmodel = \"kinematic\"\nstart = [1.0, 0.001]\n";
+    let off_axis = "[[robots]]\nmodel = \"kinematic\"\nstart = [1.0, 0.001]\nlaw = \"gradient\"\n";
     assert_arrives(&simulate(&dir, "moved", &room("[0.0, 0.0]", "", off_axis, "")).0);
 }
 

@@ -10,7 +10,7 @@ use crate::map::Map;
 use crate::points::{self, NAN, OnError, Points};
 use conav::C64;
 use conav::conformal::ConformalMap;
-use conav::navigation::{NavigationFunction, PulledBack};
+use conav::navigation::{NavigationFunction, PulledBack, SphereFunction};
 use pyo3::prelude::*;
 use std::sync::Arc;
 
@@ -127,10 +127,10 @@ impl Navigation {
         self.pulled.nav().goal()
     }
 
-    /// The exponent k.
+    /// The exponent k (a `Navigation` is always Koditschek–Rimon).
     #[getter]
     fn k(&self) -> u32 {
-        self.pulled.nav().sphere_function().exponent()
+        self.pulled.nav().sphere_function().exponent().unwrap_or(0)
     }
 
     /// T(x_d), the goal's image in the sphere world (complex).
@@ -153,9 +153,12 @@ impl Navigation {
 
     /// φ on the sphere world for the goal image T(x_d), with value, gradient and Hessian.
     #[getter]
-    fn sphere(&self) -> SphereNavigation {
-        SphereNavigation {
-            nav: self.pulled.nav().sphere_function().clone(),
+    fn sphere(&self) -> PyResult<SphereNavigation> {
+        match self.pulled.nav().sphere_function() {
+            SphereFunction::KoditschekRimon(nav) => Ok(SphereNavigation { nav: nav.clone() }),
+            SphereFunction::Harmonic(_) => Err(pyo3::exceptions::PyNotImplementedError::new_err(
+                "the harmonic navigation function has no Python sphere-world object yet",
+            )),
         }
     }
 

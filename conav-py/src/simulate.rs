@@ -78,9 +78,9 @@ pub struct Simulation {
     /// The goal (complex).
     #[pyo3(get)]
     goal: C64,
-    /// The exponent k.
+    /// The exponent k of the Koditschek–Rimon function (None for the harmonic one).
     #[pyo3(get)]
-    k: u32,
+    k: Option<u32>,
     /// The map the robots ran on.
     #[pyo3(get)]
     map: Py<Map>,
@@ -114,7 +114,7 @@ impl Simulation {
             self.runs.len(),
             self.goal.re,
             self.goal.im,
-            self.k
+            self.k.map_or("None".to_string(), |k| k.to_string())
         )
     }
 }

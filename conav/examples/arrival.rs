@@ -195,6 +195,7 @@ fn defaults(model: RobotModel, start: C64) -> RobotSpec {
         mass: DEFAULT_MASS,
         damping: DEFAULT_DAMPING,
         speed: (model == RobotModel::Kinematic).then_some(DEFAULT_SPEED),
+        unicycle: None,
     }
 }
 

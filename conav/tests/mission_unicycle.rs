@@ -110,6 +110,7 @@ fn run_scene(name: &str, max_speed: f64) {
     let nav = scene.navigation.unwrap_or(NavigationSpec {
         goal: C64::new(0.0, 0.3),
         k: 10.0,
+        function: conav::navigation::FunctionKind::KoditschekRimon,
     });
     if scene.robots.is_empty() {
         let template = Scene::from_toml_str(

@@ -262,7 +262,7 @@ class Simulation:
 
     runs: list[Run]
     goal: complex
-    k: int
+    k: Optional[int]
     map: Map
     summary: dict[str, Any]
     @property

@@ -170,9 +170,9 @@ impl Verdict {
             ),
             Ending::FlatField => match (robot.model, robot.speed) {
                 (RobotModel::Kinematic, None) => format!(
-                    "drive {entry} with the speed-normalised law: add `speed = 0.5` to it \
-                     (it then moves at that speed however flat φ∘T is), or raise `t_max` in \
-                     [simulation] (now {}) to about {}",
+                    "drive {entry} with the speed-normalised law: remove its `law = \"gradient\"` \
+                     (the default law moves at 0.5 however flat φ∘T is; `speed` sets another), \
+                     or raise `t_max` in [simulation] (now {}) to about {}",
                     self.t_max,
                     round_up(self.suggested_t_max())
                 ),
@@ -268,12 +268,15 @@ fn near_critical(w: C64, critical: &CriticalPointReport) -> Option<Ending> {
 }
 
 /// The smallest exponent above `k` (at most `k + 16` and [`MAX_EXPONENT`]) whose
-/// critical-point check passes for the goal of `nav`, trying every candidate in turn.
+/// critical-point check passes for the goal of `nav`, trying every candidate in turn; `None`
+/// for the harmonic function, which has no exponent.
 pub fn passing_exponent<T: Transformation + ?Sized>(
     nav: &PulledBack<'_, T>,
     params: &crate::navigation::CriticalPointParams,
 ) -> Option<u32> {
-    let sphere = nav.sphere_function();
+    let crate::navigation::SphereFunction::KoditschekRimon(sphere) = nav.sphere_function() else {
+        return None;
+    };
     let k = sphere.exponent();
     let candidates: Vec<u32> = (k + 1..=(k + 16).min(MAX_EXPONENT)).collect();
     crate::navigation::choose_exponent(&sphere.sphere_world(), sphere.goal(), &candidates, params)
