@@ -44,4 +44,8 @@ pub enum RobotError {
     /// Its run failed (start not inside, step-size underflow, left the workspace, …).
     #[error("simulation: {0}")]
     Sim(#[from] SimError),
+    /// No route through the atlas's charts (a start or the goal outside every chart, no
+    /// passage wide enough).
+    #[error("route: {0}")]
+    Route(crate::atlas::AtlasError),
 }

@@ -7,6 +7,8 @@
 //! * [`outcome`] — [`RobotRun`] and [`RunSummary`]: one robot's record and its summary.
 //! * [`arrival`] — [`Verdict`]: how a run that did not arrive ended (time limit, flat field,
 //!   saddle, spurious minimum) and what to change in the scene.
+//! * [`atlas`] — [`AtlasMission`]: the same robots through an atlas of charts, stage by stage
+//!   (rooms behind doors, long corridors), [`ChartedRun`] with the chart of every sample.
 //! * [`plan`] — [`Mission`]: the navigation function built once, robots run in parallel,
 //!   the critical-point check of the exponent.
 //! * [`paths`] — [`PathReport`]: path length vs the shortest path, time vs shortest / speed.
@@ -60,6 +62,7 @@
 //! ```
 
 pub mod arrival;
+pub mod atlas;
 pub mod error;
 pub mod lyapunov;
 pub mod outcome;
@@ -69,6 +72,7 @@ pub mod plan;
 pub mod timing;
 
 pub use arrival::{Ending, Verdict, passing_exponent};
+pub use atlas::{AtlasMission, ChartedRun, Handover, StageRun};
 pub use error::{MissionError, RobotError};
 pub use lyapunov::LyapunovCheck;
 pub use outcome::{BoundaryClearance, RobotRun, RunSummary};

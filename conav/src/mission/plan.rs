@@ -208,7 +208,7 @@ impl<'m> Mission<'m> {
 }
 
 /// The controller of one scene robot; `slowdown_radius` for a speed-normalised one.
-fn controller(
+pub(crate) fn controller(
     robot: &RobotSpec,
     slowdown_radius: f64,
 ) -> Result<control::RobotModel, control::ControlError> {

@@ -19,15 +19,16 @@ pub(crate) fn grid_region(
     workspace: &WorkspaceTable,
     robot_radius: f64,
     seeds: &[(String, C64)],
-) -> Result<(Region, GridWorkspace), SceneProblem> {
+) -> Result<(Region, GridWorkspace, OccupancyGrid), SceneProblem> {
     let grid = super::load_occupancy_map(map).map_err(SceneProblem::OccupancyFile)?;
-    grid_region_of(
+    let (region, space) = grid_region_of(
         &grid,
         &map.display().to_string(),
         workspace,
         robot_radius,
         seeds,
-    )
+    )?;
+    Ok((region, space, grid))
 }
 
 /// [`grid_region`] for a grid already in memory, named `map` in messages.
@@ -38,6 +39,20 @@ pub(crate) fn grid_region_of(
     robot_radius: f64,
     seeds: &[(String, C64)],
 ) -> Result<(Region, GridWorkspace), SceneProblem> {
+    let params = grid_params(workspace)?;
+    let describe = |error| SceneProblem::Occupancy {
+        map: map.to_string(),
+        error,
+    };
+    let space = grid_workspace(grid, robot_radius, seeds, &params).map_err(describe)?;
+    let region = space
+        .region("occupancy contour")
+        .map_err(SceneProblem::Geometry)?;
+    Ok((region, space))
+}
+
+/// The tracing options a scene's `[workspace]` sets for a grid map.
+pub(crate) fn grid_params(workspace: &WorkspaceTable) -> Result<GridParams, SceneProblem> {
     let mut params = GridParams {
         smoothing: workspace.smoothing,
         free_space: FreeSpaceParams::default(),
@@ -54,13 +69,5 @@ pub(crate) fn grid_region_of(
                 expected: "must be ≥ 0",
             })?;
     }
-    let describe = |error| SceneProblem::Occupancy {
-        map: map.to_string(),
-        error,
-    };
-    let space = grid_workspace(grid, robot_radius, seeds, &params).map_err(describe)?;
-    let region = space
-        .region("occupancy contour")
-        .map_err(SceneProblem::Geometry)?;
-    Ok((region, space))
+    Ok(params)
 }

@@ -25,6 +25,8 @@
 //! # min_speck_cells = 4         # grid maps: blocked blobs of fewer cells are noise (0: keep all)
 //! # open_border = "unknown"     # grid maps whose free space runs off the image (SLAM maps):
 //! #                             # beyond the edge is unknown, so blocked (default), or "refuse"
+//! # atlas = "auto"              # grid maps: rooms behind doors and long corridors get charts
+//! #                             # of their own (default); "off": one conformal map
 //! center = [0.0, 0.0]   # optional map centre z_c (default: Region::default_center)
 //! tolerance = 1e-13     # optional stopping tolerance of the map iteration
 //! nodes = 512           # optional expert override: nodes per boundary, power of two, 16..=4096
@@ -94,9 +96,9 @@ mod svg;
 
 pub use error::{SceneError, SceneProblem};
 pub use model::{
-    DEFAULT_DAMPING, DEFAULT_GAIN, DEFAULT_GOAL_TOLERANCE, DEFAULT_K, DEFAULT_MASS, DEFAULT_SPEED,
-    DEFAULT_T_MAX, MAX_NODES, MIN_NODES, NavigationSpec, RobotModel, RobotSpec, Scene,
-    SimulationSpec,
+    AtlasChoice, DEFAULT_DAMPING, DEFAULT_GAIN, DEFAULT_GOAL_TOLERANCE, DEFAULT_K, DEFAULT_MASS,
+    DEFAULT_SPEED, DEFAULT_T_MAX, MAX_NODES, MIN_NODES, NavigationSpec, RobotModel, RobotSpec,
+    Scene, SceneGrid, SimulationSpec,
 };
 pub use model::{DEFAULT_MAX_SPEED, DEFAULT_MAX_TURN_RATE, UnicycleSpec};
 pub use occupancy_file::{

@@ -7,18 +7,19 @@
 //! every robot start strictly inside the workspace.
 
 use super::error::{SceneError, SceneProblem};
-use super::grid::{grid_region, grid_region_of};
+use super::grid::{grid_params, grid_region, grid_region_of};
 use super::grown::grown_region;
 use super::shapes::to_shape;
 use super::spec::{
-    FunctionName, LawName, ModelName, RobotTable, SceneFile, ShapeTable, parse_table,
+    AtlasName, FunctionName, LawName, ModelName, RobotTable, SceneFile, ShapeTable, parse_table,
 };
 use crate::C64;
 use crate::geometry::{BoundaryName, Region};
 use crate::navigation::FunctionKind;
-use crate::occupancy::{GridWorkspace, OccupancyGrid};
+use crate::occupancy::{GridParams, GridWorkspace, OccupancyGrid};
 use crate::transform::{BoundaryRole, Location};
 use std::path::Path;
+use std::sync::Arc;
 
 /// Default speed (workspace units per time unit) of a kinematic robot that names no `law`: it
 /// drives with the speed-normalised law at this speed (0.5 m/s on a map in metres, a typical
@@ -50,6 +51,11 @@ pub struct Scene {
     /// For scenes on a grid map (`workspace.occupancy_map`): how the map became the region —
     /// the free space, the smoothing and the clearance kept from every blocked cell.
     pub occupancy: Option<Box<GridWorkspace>>,
+    /// For scenes on a grid map: the map as read, with the tracing options the scene sets —
+    /// what an atlas of charts is built from ([`crate::mission::atlas`]).
+    pub grid: Option<Arc<SceneGrid>>,
+    /// Whether a grid map may be covered by several charts (`workspace.atlas`).
+    pub atlas: AtlasChoice,
     /// The robot radius r (`workspace.robot_radius`): `region` is then the free space of the
     /// robot's centre — every obstacle grown by r, the outer boundary shrunk by r.
     pub robot_radius: Option<f64>,
@@ -68,6 +74,26 @@ pub struct Scene {
     pub robots: Vec<RobotSpec>,
     /// Simulation limits (defaults if the table is absent).
     pub simulation: SimulationSpec,
+}
+
+/// A scene's grid map and how the scene traces it.
+#[derive(Clone, Debug)]
+pub struct SceneGrid {
+    /// The map as read (before speck removal).
+    pub grid: OccupancyGrid,
+    /// `workspace.smoothing`, `min_speck_cells` and `open_border`.
+    pub params: GridParams,
+}
+
+/// `workspace.atlas`: one conformal chart or as many as the free space needs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum AtlasChoice {
+    /// A grid map whose free space has narrow places (doors, corridor necks) or long channels
+    /// is covered by several overlapping charts; one that does not stays one chart (default).
+    #[default]
+    Auto,
+    /// Always one chart (`atlas = "off"`): the free space around the goal and the starts.
+    Off,
 }
 
 /// `[navigation]`: where robots go.
@@ -247,53 +273,70 @@ impl Scene {
                     .to_string(),
             });
         }
-        let (region, occupancy) = match (&file.workspace.boundary, &file.workspace.occupancy_map) {
-            (Some(boundary), None) => {
-                if file.workspace.open_border.is_some() {
-                    return Err(SceneProblem::Conflict {
-                        message: "workspace.open_border is for grid maps \
-                                  (workspace.occupancy_map); a boundary shape is closed"
-                            .to_string(),
-                    });
+        let (region, occupancy, grid) =
+            match (&file.workspace.boundary, &file.workspace.occupancy_map) {
+                (Some(boundary), None) => {
+                    for (key, given) in [
+                        ("open_border", file.workspace.open_border.is_some()),
+                        ("atlas", file.workspace.atlas.is_some()),
+                    ] {
+                        if given {
+                            return Err(SceneProblem::Conflict {
+                                message: format!(
+                                    "workspace.{key} is for grid maps (workspace.occupancy_map)"
+                                ),
+                            });
+                        }
+                    }
+                    let outer = shape(boundary, "workspace.boundary")?;
+                    let obstacles = file
+                        .obstacles
+                        .iter()
+                        .enumerate()
+                        .map(|(i, raw)| shape(raw, &format!("obstacles[{i}]")))
+                        .collect::<Result<Vec<_>, _>>()?;
+                    let (region, occupancy) = match robot_radius {
+                        None => (
+                            Region::new(outer, obstacles).map_err(SceneProblem::Geometry)?,
+                            None,
+                        ),
+                        Some(r) => grown_region(outer, obstacles, r, &seeds)?,
+                    };
+                    (region, occupancy, None)
                 }
-                let outer = shape(boundary, "workspace.boundary")?;
-                let obstacles = file
-                    .obstacles
-                    .iter()
-                    .enumerate()
-                    .map(|(i, raw)| shape(raw, &format!("obstacles[{i}]")))
-                    .collect::<Result<Vec<_>, _>>()?;
-                match robot_radius {
-                    None => (
-                        Region::new(outer, obstacles).map_err(SceneProblem::Geometry)?,
-                        None,
-                    ),
-                    Some(r) => grown_region(outer, obstacles, r, &seeds)?,
-                }
-            }
-            (None, Some(map)) => {
-                if !file.obstacles.is_empty() {
-                    return Err(SceneProblem::Conflict {
-                        message: "[[obstacles]] cannot be combined with workspace.occupancy_map: \
+                (None, Some(map)) => {
+                    if !file.obstacles.is_empty() {
+                        return Err(SceneProblem::Conflict {
+                            message:
+                                "[[obstacles]] cannot be combined with workspace.occupancy_map: \
                                   draw them into the map image"
+                                    .to_string(),
+                        });
+                    }
+                    let r = robot_radius.unwrap_or(0.0);
+                    let (region, space, grid) = match in_memory {
+                        Some(grid) => {
+                            let (region, space) =
+                                grid_region_of(grid, map, &file.workspace, r, &seeds)?;
+                            (region, space, grid.clone())
+                        }
+                        None => grid_region(&base.join(map), &file.workspace, r, &seeds)?,
+                    };
+                    let params = grid_params(&file.workspace)?;
+                    (
+                        region,
+                        Some(Box::new(space)),
+                        Some(Arc::new(SceneGrid { grid, params })),
+                    )
+                }
+                _ => {
+                    return Err(SceneProblem::Conflict {
+                        message: "[workspace] needs exactly one of `boundary` (a shape) and \
+                              `occupancy_map` (a map_server YAML file)"
                             .to_string(),
                     });
                 }
-                let r = robot_radius.unwrap_or(0.0);
-                let (region, grid) = match in_memory {
-                    Some(grid) => grid_region_of(grid, map, &file.workspace, r, &seeds)?,
-                    None => grid_region(&base.join(map), &file.workspace, r, &seeds)?,
-                };
-                (region, Some(Box::new(grid)))
-            }
-            _ => {
-                return Err(SceneProblem::Conflict {
-                    message: "[workspace] needs exactly one of `boundary` (a shape) and \
-                              `occupancy_map` (a map_server YAML file)"
-                        .to_string(),
-                });
-            }
-        };
+            };
 
         let workspace = &file.workspace;
         let center = workspace
@@ -343,9 +386,15 @@ impl Scene {
                 )?,
             },
         };
+        let atlas = match workspace.atlas {
+            None | Some(AtlasName::Auto) => AtlasChoice::Auto,
+            Some(AtlasName::Off) => AtlasChoice::Off,
+        };
         Ok(Self {
             region,
             occupancy,
+            grid,
+            atlas,
             robot_radius,
             center,
             tolerance,

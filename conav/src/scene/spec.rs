@@ -37,6 +37,8 @@ pub(crate) struct WorkspaceTable {
     pub min_speck_cells: Option<i64>,
     /// What the image border means where the free space reaches it (grid maps).
     pub open_border: Option<OpenBorderName>,
+    /// Whether a grid map may be covered by several conformal charts (grid maps).
+    pub atlas: Option<AtlasName>,
     pub center: Option<[f64; 2]>,
     pub tolerance: Option<f64>,
     pub nodes: Option<i64>,
@@ -49,6 +51,14 @@ pub(crate) struct WorkspaceTable {
 pub(crate) enum OpenBorderName {
     Unknown,
     Refuse,
+}
+
+/// `workspace.atlas`.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub(crate) enum AtlasName {
+    Auto,
+    Off,
 }
 
 /// A shape, `shape = "…"` selecting the kind; angles in radians.
