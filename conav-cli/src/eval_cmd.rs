@@ -14,7 +14,7 @@ use conav::conformal::InverseError;
 use conav::transform::{BoundaryRole, EvalError, MapValue};
 
 use crate::csv::read_points;
-use crate::map_cmd::{load_scene, obtain_map};
+use crate::map_cmd::load_scene;
 
 #[derive(clap::Args, Debug)]
 pub struct EvalArgs {
@@ -77,8 +77,13 @@ fn location(role: BoundaryRole) -> String {
 pub fn run(args: &EvalArgs) -> Result<()> {
     let scene = load_scene(&args.scene)?;
     let rows = read_points(&args.points)?;
-    let map = obtain_map(&scene, &args.scene, args.map.as_deref(), args.nodes)?;
+    let world =
+        crate::atlas_out::obtain_world(&scene, &args.scene, args.map.as_deref(), args.nodes)?;
     let zs: Vec<_> = rows.iter().map(|&(_, z)| z).collect();
+    let map = match world {
+        crate::atlas_out::World::Map(map) => map,
+        crate::atlas_out::World::Atlas(atlas) => return eval_on_atlas(args, &atlas, &rows, &zs),
+    };
     let values: Vec<Row> = if args.inverse {
         map.eval_inverse_batch(&zs)
             .into_iter()
@@ -127,6 +132,49 @@ pub fn run(args: &EvalArgs) -> Result<()> {
                 "{file}, line {line}: {e} (`--outside mark` writes such points as marked rows)"
             ),
             Row::Failed(e) => bail!("{file}, line {line}: {e}"),
+        }
+    }
+    let stdout = std::io::stdout();
+    let mut lock = stdout.lock();
+    lock.write_all(out.as_bytes())?;
+    lock.flush()?;
+    Ok(())
+}
+
+/// `eval` on an atlas: `x,y,chart,Tx,Ty,dTx,dTy` — the chart holding the point deepest and its
+/// T, T′ (each chart maps onto its own circle domain). `--inverse` needs one map.
+fn eval_on_atlas(
+    args: &EvalArgs,
+    atlas: &conav::atlas::Atlas,
+    rows: &[(usize, conav::C64)],
+    zs: &[conav::C64],
+) -> Result<()> {
+    if args.inverse {
+        bail!(
+            "{}: --inverse needs one map, and this scene is covered by an atlas of charts (each chart has its own sphere world): set workspace.atlas = \"off\"",
+            args.scene.display()
+        );
+    }
+    let mark = args.outside == Outside::Mark;
+    let mut out = String::with_capacity(64 * rows.len() + 32);
+    out.push_str("x,y,chart,Tx,Ty,dTx,dTy");
+    out.push_str(if mark { ",location\n" } else { "\n" });
+    let file = args.points.display();
+    for ((line, z), value) in rows.iter().zip(crate::atlas_out::eval_atlas(atlas, zs)) {
+        let (x, y) = (number(z.re), number(z.im));
+        match value {
+            Some((chart, Ok(MapValue { w, dw }))) => {
+                let values = [w.re, w.im, dw.re, dw.im].map(number).join(",");
+                let tail = if mark { ",inside" } else { "" };
+                writeln!(out, "{x},{y},{chart},{values}{tail}").expect("write to String");
+            }
+            Some((chart, Err(e))) => bail!("{file}, line {line}: chart {chart}: {e}"),
+            None if mark => {
+                writeln!(out, "{x},{y},,,,,,outside_charts").expect("write to String");
+            }
+            None => bail!(
+                "{file}, line {line}: ({x}, {y}) lies in no chart of the atlas (outside the robot's free space, or in a piece whose chart could not be built) (`--outside mark` writes such points as marked rows)"
+            ),
         }
     }
     let stdout = std::io::stdout();

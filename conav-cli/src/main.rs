@@ -1,6 +1,7 @@
 //! `conav` — command-line front end: argument parsing, I/O, progress and exit codes.
 //! Everything numerical lives in the `conav` library.
 
+mod atlas_out;
 mod csv;
 mod demo_cmd;
 mod eval_cmd;

@@ -57,6 +57,10 @@ pub fn run(args: &MapArgs) -> Result<()> {
         }
         return Ok(());
     }
+    let atlas_params = conav::mission::atlas::atlas_params(&scene);
+    if conav::mission::atlas::wants_atlas(&scene, &atlas_params.decompose) {
+        return run_atlas(args, &scene);
+    }
     let built = build_map(&scene, args.nodes);
     match built {
         Ok(map) => {
@@ -105,6 +109,37 @@ pub fn run(args: &MapArgs) -> Result<()> {
         }
         Err(e) => Err(e.into()),
     }
+}
+
+/// `conav map` on a scene covered by an atlas: every chart built and reported.
+fn run_atlas(args: &MapArgs, scene: &Scene) -> Result<()> {
+    for (flag, given) in [
+        ("--save", args.save.is_some()),
+        ("--figure", args.figure.is_some()),
+        ("--timing", args.timing),
+    ] {
+        if given {
+            anyhow::bail!(
+                "{}: this scene is covered by an atlas of charts, and {flag} works on one map \
+                 (set workspace.atlas = \"off\" for one map; `conav simulate` draws the atlas)",
+                args.scene.display()
+            );
+        }
+    }
+    let atlas = match crate::atlas_out::obtain_world(scene, &args.scene, None, args.nodes)? {
+        crate::atlas_out::World::Atlas(atlas) => atlas,
+        crate::atlas_out::World::Map(_) => anyhow::bail!("expected an atlas"),
+    };
+    if args.json {
+        let mut v = crate::atlas_out::atlas_json(&atlas);
+        if let Some(grid) = grid_json(scene) {
+            v["occupancy"] = grid;
+        }
+        println!("{v}");
+    } else {
+        crate::atlas_out::print_atlas(scene, &atlas);
+    }
+    Ok(())
 }
 
 /// What the fast evaluator holds: kept nodes, its agreement with the composition, and the

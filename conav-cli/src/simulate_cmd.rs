@@ -13,7 +13,7 @@ use conav::transform::BoundaryRole;
 use serde_json::{Value, json};
 
 use crate::failures::Status;
-use crate::map_cmd::{load_scene, obtain_map};
+use crate::map_cmd::load_scene;
 use crate::output::Staged;
 
 #[derive(clap::Args, Debug)]
@@ -43,7 +43,20 @@ pub fn run(args: &SimulateArgs) -> Result<Status> {
     }
     let mut progress = crate::progress::StepProgress::new(3, false);
     progress.step("building the map");
-    let map = obtain_map(&scene, &args.scene, args.map.as_deref(), args.nodes)?;
+    let world =
+        crate::atlas_out::obtain_world(&scene, &args.scene, args.map.as_deref(), args.nodes)?;
+    let map = match world {
+        crate::atlas_out::World::Map(map) => map,
+        crate::atlas_out::World::Atlas(atlas) => {
+            return crate::atlas_out::simulate(
+                &scene,
+                &atlas,
+                &args.scene,
+                &args.out,
+                &mut progress,
+            );
+        }
+    };
     progress.step(&format!("running {} robots", scene.robots.len()));
     let outcome = simulate(&scene, &map, &args.scene)?;
     progress.step("drawing the figures");

@@ -7,24 +7,60 @@
 //! ```text
 //! cargo run --release -p conav --example make_office_map -- scenes/office
 //! ```
+//!
+//! A second argument writes one of the synthetic buildings of `conav::atlas::samples`
+//! instead (`three-rooms`, `hospital-wing`, `dumbbell`) as `<name>.pgm` and `<name>.yaml`:
+//!
+//! ```text
+//! cargo run --release -p conav --example make_office_map -- scenes/three-rooms three-rooms
+//! ```
 
 use conav::occupancy::{Cell, CellIndex, OccupancyGrid, samples};
 use std::path::PathBuf;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let dir = PathBuf::from(
-        std::env::args()
-            .nth(1)
-            .ok_or("usage: make_office_map <output folder>")?,
-    );
+    let dir = PathBuf::from(std::env::args().nth(1).ok_or(
+        "usage: make_office_map <output folder> [office|three-rooms|hospital-wing|dumbbell]",
+    )?);
     std::fs::create_dir_all(&dir)?;
-    let grid = samples::office();
-    std::fs::write(dir.join("office.pgm"), pgm(&grid))?;
-    std::fs::write(dir.join("office.yaml"), yaml(&grid, "office.pgm"))?;
+    let (name, grid, about) = match std::env::args().nth(2).as_deref() {
+        None | Some("office") => (
+            "office",
+            samples::office(),
+            "# The conav office floor plan (conav/examples/make_office_map.rs): a 10 m × 7 m\n\
+             # building with a meeting room, a C-shaped reception counter and furniture.\n",
+        ),
+        Some("three-rooms") => (
+            "three-rooms",
+            conav::atlas::samples::three_rooms(),
+            "# A 15 m × 10 m plan (conav/examples/make_office_map.rs): a corridor with three\n\
+             # rooms above it behind 0.9 m doors, a table, a shelf and a pillar.\n",
+        ),
+        Some("hospital-wing") => (
+            "hospital-wing",
+            conav::atlas::samples::hospital_wing(),
+            "# A hospital wing (conav/examples/make_office_map.rs): a 2 m × 26 m corridor with\n\
+             # eight rooms off it behind 1.0 m doors.\n",
+        ),
+        Some("dumbbell") => (
+            "dumbbell",
+            conav::atlas::samples::dumbbell(),
+            "# Two rooms joined by one door (conav/examples/make_office_map.rs).\n",
+        ),
+        Some(other) => {
+            return Err(format!(
+                "unknown map {other:?}: office, three-rooms, hospital-wing or dumbbell"
+            )
+            .into());
+        }
+    };
+    let (image, meta) = (format!("{name}.pgm"), format!("{name}.yaml"));
+    std::fs::write(dir.join(&image), pgm(&grid))?;
+    std::fs::write(dir.join(&meta), yaml(&grid, &image, about))?;
     println!(
         "wrote {} and {} ({}×{} cells at {} m)",
-        dir.join("office.pgm").display(),
-        dir.join("office.yaml").display(),
+        dir.join(&image).display(),
+        dir.join(&meta).display(),
         grid.width(),
         grid.height(),
         grid.resolution()
@@ -48,11 +84,10 @@ fn pgm(grid: &OccupancyGrid) -> Vec<u8> {
 }
 
 /// map_server metadata with the default thresholds written out, as map_saver does.
-fn yaml(grid: &OccupancyGrid, image: &str) -> String {
+fn yaml(grid: &OccupancyGrid, image: &str, about: &str) -> String {
     let o = grid.origin();
     format!(
-        "# The conav office floor plan (conav/examples/make_office_map.rs): a 10 m × 7 m\n\
-         # building with a meeting room, a C-shaped reception counter and furniture.\n\
+        "{about}\
          image: {image}\n\
          resolution: {}\n\
          origin: [{:?}, {:?}, {:?}]\n\

@@ -325,6 +325,7 @@ impl<'a> AtlasMission<'a> {
                 };
                 observer(index, &shifted)
             };
+            let entry_pose = pose;
             let record = match pose {
                 Some((heading, speed)) => simulator.run_pose_observed(
                     Pose {
@@ -352,13 +353,19 @@ impl<'a> AtlasMission<'a> {
                 };
                 pose = Some((p.theta, speed));
             }
+            // The stage's robot starts where the stage does.
+            let mut stage_robot = robot;
+            stage_robot.start = state.position;
+            if let (Some(u), Some((heading, _))) = (stage_robot.unicycle.as_mut(), entry_pose) {
+                u.heading = heading;
+            }
             stages.push(StageRun {
                 chart: stage.chart,
                 goal: stage.goal,
                 ball,
                 run: RobotRun {
                     index,
-                    robot,
+                    robot: stage_robot,
                     record,
                     summary,
                 },
