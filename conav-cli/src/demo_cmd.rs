@@ -63,10 +63,27 @@ const OFFICE_FILES: [(&str, &[u8]); 2] = [
     ),
 ];
 
+/// A building covered by an atlas of charts (`scenes/three-rooms`), with its map files.
+const BUILDING: Shipped = Shipped {
+    name: "scenes/three-rooms/three-rooms.toml",
+    text: include_str!("../../scenes/three-rooms/three-rooms.toml"),
+    paper: None,
+};
+const BUILDING_FILES: [(&str, &[u8]); 2] = [
+    (
+        "three-rooms.yaml",
+        include_bytes!("../../scenes/three-rooms/three-rooms.yaml"),
+    ),
+    (
+        "three-rooms.pgm",
+        include_bytes!("../../scenes/three-rooms/three-rooms.pgm"),
+    ),
+];
+
 pub fn run(args: &DemoArgs) -> Result<Status> {
     let started = Instant::now();
     let mut status = Status::Done;
-    let mut progress = crate::progress::StepProgress::new(4, true);
+    let mut progress = crate::progress::StepProgress::new(5, true);
     let mut staged = Staged::default();
     let mut report = String::new();
     writeln!(report, "# conav demo report\n").unwrap();
@@ -145,6 +162,10 @@ pub fn run(args: &DemoArgs) -> Result<Status> {
         section_runs(&mut report, &outcome, figure_seconds);
         section_grid(&mut report, &scene, &outcome);
     }
+    let title =
+        "Beyond the paper: a building with rooms behind doors, covered by an atlas of charts";
+    progress.step(title);
+    status = status.and(building(&mut staged, &mut report, title)?);
     writeln!(
         report,
         "Total wall time of the demo: {:.2} s.",
@@ -159,6 +180,74 @@ pub fn run(args: &DemoArgs) -> Result<Status> {
         written.len(),
         args.out.display()
     );
+    Ok(status)
+}
+
+/// The building scene: its atlas, the runs through it, their figures and the report section.
+fn building(staged: &mut Staged, report: &mut String, title: &str) -> Result<Status> {
+    let scene = load_with_files(&BUILDING, &BUILDING_FILES)?;
+    let path = std::path::Path::new(BUILDING.name);
+    let crate::atlas_out::World::Atlas(atlas) =
+        crate::atlas_out::obtain_world(&scene, path, None, None)?
+    else {
+        anyhow::bail!("{}: expected an atlas of charts", BUILDING.name);
+    };
+    let outcome = crate::atlas_out::run(&scene, &atlas, path)?;
+    let status = crate::atlas_out::tell(BUILDING.name, &outcome);
+    crate::atlas_out::add_outputs(staged, &scene, &outcome, "building")?;
+    writeln!(report, "## {title}\n").unwrap();
+    writeln!(
+        report,
+        "Scene `{}`: a 15 m × 10 m plan, a corridor with three rooms behind 0.9 m doors, robot \
+         radius {} m. One conformal map of it crowds exponentially behind the doors; the free \
+         space is cut at its narrow places into {} pieces, each mapped on its own chart (the \
+         piece dilated through its doors), built in {:.2} s in all. Figures: `building-atlas.png` \
+         (charts, doors, switching balls, runs) and `building-sphere-world-chart*.png`.\n",
+        BUILDING.name,
+        scene.robot_radius.unwrap_or(0.0),
+        atlas.decomposition.pieces.len(),
+        atlas.build_seconds
+    )
+    .unwrap();
+    writeln!(
+        report,
+        "| chart | sweeps | final change | nodes (outer first) | crowding min \\|T′\\| / \\|T′(centre)\\| |\n|---|---|---|---|---|"
+    )
+    .unwrap();
+    for (i, c) in atlas.charts.iter().enumerate() {
+        let r = &c.report;
+        writeln!(
+            report,
+            "| {i} | {} | {:.2e} | {:?} | {:.1e} |",
+            r.sweeps, r.best_change, r.nodes, r.crowding
+        )
+        .unwrap();
+    }
+    writeln!(
+        report,
+        "\n| robot | outcome | time | route (charts) | hand-over times | closest approach to an occupied cell (m) |\n|---|---|---|---|---|---|"
+    )
+    .unwrap();
+    for r in &outcome.runs {
+        let times: Vec<String> = r.handovers.iter().map(|h| format!("{:.2}", h.t)).collect();
+        writeln!(
+            report,
+            "| {} | {:?} | {:.2} | {:?} | {} | {:.4} |",
+            robot_label(&r.run.robot),
+            r.run.summary.stop,
+            r.run.summary.time,
+            r.route.charts(),
+            times.join(", "),
+            r.closest_to_blocked
+        )
+        .unwrap();
+    }
+    writeln!(
+        report,
+        "\nSimulation wall time {:.3} s (all robots, in parallel).\n",
+        outcome.seconds
+    )
+    .unwrap();
     Ok(status)
 }
 
