@@ -1,28 +1,8 @@
 //! The command line end to end: outputs, exit codes and error messages.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod support;
 
-fn conav(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_conav"))
-        .args(args)
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-        .output()
-        .expect("run conav")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-/// A file in a fresh per-test temporary directory.
-fn temp_file(test: &str, name: &str, contents: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("conav-cli-{}-{test}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let path = dir.join(name);
-    std::fs::write(&path, contents).expect("write temp file");
-    path
-}
+use support::{conav, stderr, temp_file};
 
 #[test]
 fn map_json_reports_the_paper_scene() {
@@ -358,6 +338,8 @@ fn demo_writes_the_papers_figures_and_report() {
         "fig4-workspace",
         "office-workspace",
         "office-sphere-world",
+        "building-atlas",
+        "building-sphere-world-chart0",
     ] {
         for ext in ["svg", "png"] {
             let len = std::fs::metadata(dir.join(format!("{stem}.{ext}")))
@@ -367,8 +349,8 @@ fn demo_writes_the_papers_figures_and_report() {
         }
     }
     // Not a terminal: one progress line per step on stderr.
-    for step in 1..=4 {
-        let line = format!("conav: step {step}/4: ");
+    for step in 1..=5 {
+        let line = format!("conav: step {step}/5: ");
         assert!(
             stderr(&out).contains(&line),
             "no {line:?}: {}",
@@ -404,6 +386,8 @@ fn demo_writes_the_papers_figures_and_report() {
         "no spurious minimum",
         "an office occupancy-grid map",
         "closest approach to an occupied cell",
+        "covered by an atlas of charts",
+        "| route (charts) | hand-over times |",
     ] {
         assert!(report.contains(needle), "report.md lacks {needle:?}");
     }

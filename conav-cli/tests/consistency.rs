@@ -2,32 +2,9 @@
 //! when asked, one CSV error form, numbers in shortest round-trip form, points outside the
 //! workspace marked on request, aligned tables, and the README's example files shipped.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod support;
 
-fn conav(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_conav"))
-        .args(args)
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-        .output()
-        .expect("run conav")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn stdout(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn temp_file(test: &str, name: &str, contents: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("conav-consistency-{}-{test}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let path = dir.join(name);
-    std::fs::write(&path, contents).expect("write temp file");
-    path
-}
+use support::{conav, stderr, stdout, temp_file};
 
 #[test]
 fn nodes_follow_the_scene_rule_and_timing_is_opt_in() {

@@ -2,26 +2,12 @@
 //! and say on stderr which robot, how it ended and what to change — and the advice works: each
 //! test applies it and checks that the robot then arrives.
 
+mod support;
+
+use support::{conav, stderr, temp_dir};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn conav(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_conav"))
-        .args(args)
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-        .output()
-        .expect("run conav")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn temp_dir(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("conav-failures-{}-{test}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
-}
+use std::process::Output;
 
 /// An ellipse room with one thin ellipse at (0.5, 0), the goal `goal`, `robots` and `extra`.
 fn room(goal: &str, k: &str, robots: &str, extra: &str) -> String {

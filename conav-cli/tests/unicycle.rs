@@ -1,15 +1,9 @@
 //! `conav simulate` with unicycle robots: trajectories.csv gains θ, v, ω, the summary reports
 //! the limits against the recorded commands, figures are written, bad limits are named.
 
-use std::process::{Command, Output};
+mod support;
 
-fn conav(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_conav"))
-        .args(args)
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-        .output()
-        .expect("run conav")
-}
+use support::conav;
 
 #[test]
 fn simulate_the_unicycle_scene() {

@@ -26,7 +26,6 @@ pub fn stdout(out: &Output) -> String {
 /// A fresh per-test temporary directory.
 pub fn temp_dir(test: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("conav-cli-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("temp dir");
     dir
 }
