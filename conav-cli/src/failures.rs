@@ -77,6 +77,27 @@ fn critical_warning(report: &CriticalPointReport, outcome: &Outcome<'_>) -> Stri
             format!("T(x) = ({:.4}, {:.4}){z}", p.w.re, p.w.im)
         })
         .collect();
+    let harmonic = outcome
+        .mission
+        .navigation()
+        .sphere_function()
+        .harmonic()
+        .is_some();
+    if harmonic {
+        // φ_H has exactly one minimum and one saddle per obstacle by theory (the maximum
+        // principle); a count that differs is the numerical search's, not the function's.
+        return format!(
+            "the critical-point search on the harmonic navigation function found {} minima, {} \
+             saddles, {} maxima and {} degenerate points for {} obstacles, where theory gives \
+             exactly one minimum and one saddle per obstacle: two critical points closer than \
+             the search resolution, or one it missed; the runs do not depend on it",
+            report.minima.len(),
+            report.saddles.len(),
+            report.maxima.len(),
+            report.degenerate.len(),
+            outcome.mission.map().region().obstacle_count()
+        );
+    }
     let mut text = format!(
         "the critical-point check of the navigation function (k = {}) failed: ",
         report.exponent

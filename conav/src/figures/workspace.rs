@@ -110,11 +110,8 @@ fn build(
     let bb = region.bounding_box();
     let (mut lo, mut hi) = (bb.min, bb.max);
     if let Some(grid) = grid {
-        let corners = [
-            grid.from_grid(C64::new(0.0, 0.0)),
-            grid.from_grid(C64::new(grid.width() as f64, grid.height() as f64)),
-        ];
-        for c in corners {
+        let (a, b) = super::cells::known_extent(grid);
+        for c in [a, b] {
             lo = C64::new(lo.re.min(c.re), lo.im.min(c.im));
             hi = C64::new(hi.re.max(c.re), hi.im.max(c.im));
         }
