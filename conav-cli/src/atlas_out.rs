@@ -104,50 +104,6 @@ pub fn print_atlas(scene: &Scene, atlas: &Atlas) {
     }
 }
 
-/// `conav map --json` of an atlas.
-pub fn atlas_json(atlas: &Atlas) -> Value {
-    let charts: Vec<Value> = atlas
-        .charts
-        .iter()
-        .enumerate()
-        .map(|(i, c)| {
-            let r = &c.report;
-            json!({
-                "chart": i,
-                "piece": c.piece,
-                "center": [c.center.re, c.center.im],
-                "termination": format!("{:?}", r.termination),
-                "sweeps": r.sweeps,
-                "best_change": finite_or_null(r.best_change),
-                "nodes": r.nodes,
-                "aspect": r.aspect,
-                "crowding_estimate": finite_or_null(r.crowding_estimate),
-                "crowding": finite_or_null(r.crowding),
-                "clearance": r.clearance,
-                "build_seconds": r.build_seconds,
-                "map": crate::map_cmd::report_json(c.map.report()),
-            })
-        })
-        .collect();
-    json!({
-        "atlas": true,
-        "converged": atlas.charts.iter().all(|c| c.map.report().converged()),
-        "build_seconds": atlas.build_seconds,
-        "pieces": atlas.decomposition.pieces.len(),
-        "charts": charts,
-        "not_built": atlas.failed.iter().map(|e| e.to_string()).collect::<Vec<_>>(),
-        "doors": atlas.decomposition.doors.iter().map(|d| json!({
-            "pieces": [d.a, d.b],
-            "midpoint": [d.midpoint.re, d.midpoint.im],
-            "clearance": d.clearance,
-        })).collect::<Vec<_>>(),
-    })
-}
-
-fn finite_or_null(x: f64) -> Value {
-    if x.is_finite() { json!(x) } else { Value::Null }
-}
-
 /// `eval` on an atlas: per point the chart that holds it deepest (largest clearance from the
 /// chart's boundaries) and that chart's (T, T′); `None` outside every chart.
 pub fn eval_atlas(
@@ -435,7 +391,7 @@ pub fn summary_json(scene: &Scene, outcome: &AtlasOutcome<'_>) -> Value {
     json!({
         "goal": point(goal),
         "navigation": { "function": function },
-        "atlas": atlas_json(atlas),
+        "atlas": conav::report::atlas_json(atlas),
         "simulation_seconds": outcome.seconds,
         "runs": runs,
     })

@@ -81,8 +81,8 @@ pub fn run(args: &MapArgs) -> Result<()> {
                     v["query_ns"] = json!(timing.query_ns);
                     v["inverse_ns"] = json!(timing.inverse_ns);
                 }
-                v["compact"] = compact_json(&map);
-                if let Some(grid) = grid_json(&scene) {
+                v["compact"] = conav::report::compact_json(&map);
+                if let Some(grid) = conav::report::grid_json(&scene) {
                     v["occupancy"] = grid;
                 }
                 println!("{v}");
@@ -131,8 +131,8 @@ fn run_atlas(args: &MapArgs, scene: &Scene) -> Result<()> {
         crate::atlas_out::World::Map(_) => anyhow::bail!("expected an atlas"),
     };
     if args.json {
-        let mut v = crate::atlas_out::atlas_json(&atlas);
-        if let Some(grid) = grid_json(scene) {
+        let mut v = conav::report::atlas_json(&atlas);
+        if let Some(grid) = conav::report::grid_json(scene) {
             v["occupancy"] = grid;
         }
         println!("{v}");
@@ -140,30 +140,6 @@ fn run_atlas(args: &MapArgs, scene: &Scene) -> Result<()> {
         crate::atlas_out::print_atlas(scene, &atlas);
     }
     Ok(())
-}
-
-/// What the fast evaluator holds: kept nodes, its agreement with the composition, and the
-/// quadtrees over the workspace and the sphere world.
-fn compact_json(map: &ConformalMap) -> Value {
-    let report = map.compact_report();
-    let compact = map.composed().compact();
-    let cells = |c: Option<&conav::conformal::cells::Cells>| {
-        c.map(|c| {
-            json!({
-                "leaves": c.leaf_count(),
-                "max_direct_nodes": c.max_near_nodes(),
-                "bytes": c.bytes(),
-            })
-        })
-    };
-    let (forward, inverse) = compact.cells();
-    json!({
-        "nodes": report.kept_nodes(),
-        "built_nodes": report.built_nodes(),
-        "agreement": report.agreement.as_ref().map(|a| json!({"value": a.value(), "deriv": a.deriv(), "points": a.points()})),
-        "cells": cells(forward),
-        "inverse_cells": cells(inverse),
-    })
 }
 
 fn print_compact(map: &ConformalMap) {
@@ -262,46 +238,7 @@ pub fn build_map_for(scene: &Scene, path: &Path, nodes: Option<usize>) -> Result
 }
 
 pub fn report_json(r: &KoebeReport) -> Value {
-    json!({
-        "converged": r.converged(),
-        "termination": format!("{:?}", r.termination),
-        "sweeps": r.sweeps,
-        "change": finite_or_null(r.change()),
-        "best_change": finite_or_null(r.best_change()),
-        "history": r.history.iter().map(|&c| finite_or_null(c)).collect::<Vec<_>>(),
-        "nodes": r.nodes,
-        "center": [r.center.re, r.center.im],
-        "circularity": finite_or_null(r.max_circularity()),
-        "circularity_per_boundary": r.circularity.iter().map(|&c| finite_or_null(c)).collect::<Vec<_>>(),
-        "resolution_per_boundary": r.resolution.iter().map(|&c| finite_or_null(c)).collect::<Vec<_>>(),
-        "c_spread": finite_or_null(r.c_spread),
-        "refinements": r.refinements,
-        "factorizations": r.factorizations,
-        "refined_solves": r.refined_solves,
-        "build_seconds": r.build_seconds,
-        "circles": r.circles.iter().map(|d| json!({"center": [d.center.re, d.center.im], "radius": d.radius})).collect::<Vec<_>>(),
-    })
-}
-
-fn finite_or_null(x: f64) -> Value {
-    if x.is_finite() { json!(x) } else { Value::Null }
-}
-
-/// For scenes traced on a grid (occupancy maps, merged grown obstacles): the grid, the
-/// smoothing and the clearance the boundaries keep from every blocked cell.
-fn grid_json(scene: &Scene) -> Option<Value> {
-    let grid = scene.occupancy.as_ref()?;
-    let g = grid.free_space.field.grid();
-    Some(json!({
-        "width": g.width(),
-        "height": g.height(),
-        "resolution": g.resolution(),
-        "specks_removed": grid.free_space.specks.specks.len(),
-        "traced_at": grid.free_space.clearance,
-        "smoothing": grid.smoothing,
-        "clearance_kept": grid.clearance,
-        "robot_radius": scene.robot_radius.unwrap_or(0.0),
-    }))
+    conav::report::koebe_json(r)
 }
 
 fn print_summary(scene: &Scene, r: &KoebeReport) {

@@ -35,6 +35,7 @@ pub mod navigation;
 pub mod occupancy;
 #[cfg(feature = "figures")]
 pub mod plot;
+pub mod report;
 pub mod scene;
 pub mod sim;
 pub mod transform;
