@@ -20,9 +20,30 @@
 //!    `max_aspect` is cut across its length into ⌈aspect / max_aspect⌉ bands of equal
 //!    geodesic distance from one end; each connected part of a band is a cell.
 //!
-//! Each cell's [`Piece::aspect`] and the estimate e^{−π·aspect} are reported; doors between
-//! cells are the adjacent cell pairs with the highest saddle ([`Door`]). A workspace with one
-//! cell is served by one chart.
+//! 3. **Merging by the crowding estimate** — steps 1 and 2 propose cuts; a cut is kept only
+//!    where one chart across it would crowd. The estimate is Ahlfors' distortion bound for
+//!    strip-like domains: a conformal map shrinks by about exp(−π ∫ ds / w(s)) along a path
+//!    through a channel of width w(s). With w = 2c, c = d − r the width the chart's domain
+//!    has at a cell (the traced boundary is at clearance r from the walls), the *crowding
+//!    cost* of a piece is the largest weighted geodesic distance ∫ ds/(2c) (Dijkstra over its
+//!    cells) from its peak to the cores of its parts (the cells with c at least half the peak
+//!    c of the part of steps 1–2 they lie in — the descent from a ridge to a wall, where the
+//!    integral diverges logarithmically though the map does not crowd, is left out), and its
+//!    crowding estimate is e^{−π·cost}. Adjacent pieces are merged, widest door first, while
+//!    the merged piece's cost stays at most `max_cost` (default [`DEFAULT_MAX_COST`]). Pieces
+//!    too small to hold the robot (peak clearance below r + res) are merged into the
+//!    neighbour behind their widest door first, whatever the cost; behind no door, they are
+//!    dropped (their cells are not in the robot's free space).
+//!
+//! 4. **One chart when one serves** — if steps 1–3 leave several pieces, the harmonic
+//!    crowding estimate of a single chart for the connected free space around the largest
+//!    clearance ([`super::crowding`]: the harmonic measure of a disc about that centre, at the
+//!    cores of the pieces) decides: at least `min_single_crowding` (default
+//!    [`DEFAULT_MIN_SINGLE_CROWDING`]) makes that component one piece.
+//!
+//! Each cell's [`Piece::aspect`] and crowding cost are reported; doors between cells are the
+//! adjacent cell pairs with the highest saddle ([`Door`]). A workspace with one cell is served
+//! by one chart.
 
 use super::AtlasError;
 use crate::C64;
@@ -41,7 +62,27 @@ pub struct DecomposeParams {
     pub door_ratio: f64,
     /// Basins longer than this many widths are cut across.
     pub max_aspect: f64,
+    /// Adjacent pieces merge while the merged piece's crowding cost ∫ ds/(2c) stays at most
+    /// this (step 3 of the module doc); 0 keeps every cut of steps 1–2.
+    pub max_cost: f64,
+    /// One chart for the whole connected free space when its harmonic crowding estimate
+    /// ([`super::crowding`]) is at least this (step 4 of the module doc); above 1: never.
+    pub min_single_crowding: f64,
 }
+
+/// Default largest crowding cost of a merged piece: a crowding estimate e^{−π·1.6} ≈ 6.6e-3.
+/// Why: a room behind a door a quarter of its width (the dumbbell: cost ≈ 1.9) keeps a chart
+/// of its own, while pieces split across a short channel rejoin. The path integral is
+/// pessimistic among pillars and furniture (it sees one path), hence step 4.
+pub const DEFAULT_MAX_COST: f64 = 1.6;
+
+/// Default [`DecomposeParams::min_single_crowding`]. Why: measured (harmonic estimate) on the
+/// crowding family Ω_L rasterised at 2 cm: 7.5e-4 at L = 3 (one chart builds to 1e-13 and
+/// T′ keeps 12 digits there), 7.4e-6 at L = 4; the dumbbell (two rooms, one 0.9 m door)
+/// 5.1e-5, which should stay two charts. The estimate is conservative on real maps: it
+/// gives 3e-7 for the TurtleBot3 world, whose single map builds (so that map still gets two
+/// charts).
+pub const DEFAULT_MIN_SINGLE_CROWDING: f64 = 1e-4;
 
 /// Basins meeting at a saddle above this fraction of the smaller peak always merge: the smaller
 /// one is a bump of the clearance field, not a room.
@@ -53,6 +94,8 @@ impl Default for DecomposeParams {
             neck_ratio: 0.5,
             door_ratio: 0.3,
             max_aspect: 3.0,
+            max_cost: DEFAULT_MAX_COST,
+            min_single_crowding: DEFAULT_MIN_SINGLE_CROWDING,
         }
     }
 }
@@ -68,12 +111,14 @@ pub struct Piece {
     pub cells: usize,
     /// Geodesic diameter over 2·peak clearance.
     pub aspect: f64,
+    /// The crowding cost ∫ ds/(2c) from the peak (step 3 of the module doc).
+    pub crowding_cost: f64,
 }
 
 impl Piece {
-    /// The crowding estimate e^{−π·aspect}.
+    /// The crowding estimate e^{−π·cost} (step 3 of the module doc).
     pub fn crowding_estimate(&self) -> f64 {
-        (-std::f64::consts::PI * self.aspect).exp()
+        (-std::f64::consts::PI * self.crowding_cost).exp()
     }
 }
 
@@ -96,6 +141,9 @@ pub struct Decomposition {
     pub pieces: Vec<Piece>,
     pub doors: Vec<Door>,
     pub robot_radius: f64,
+    /// The harmonic crowding estimate of one chart for the connected free space around the
+    /// largest clearance (step 4 of the module doc; NaN when steps 1–3 gave one piece).
+    pub single_chart_crowding: f64,
 }
 
 impl Decomposition {
@@ -140,6 +188,13 @@ pub fn decompose(
     )?;
     let ma = params.max_aspect;
     check("max_aspect", ma, ma >= 1.0 && ma.is_finite(), "must be ≥ 1")?;
+    let mc = params.max_cost;
+    check(
+        "max_cost",
+        mc,
+        mc >= 0.0 && mc.is_finite(),
+        "must be finite and ≥ 0",
+    )?;
     let grid = field.grid();
     let (w, h, res) = (grid.width(), grid.height(), grid.resolution());
     let d: Vec<f64> = (0..w * h)
@@ -154,12 +209,47 @@ pub fn decompose(
     }
     let basins = watershed(&d, &feasible, w, h, nr, params.door_ratio);
     let (labels, count) = split_channels(&d, &basins, w, h, ma, res);
+    let merging = Merging {
+        d: &d,
+        w,
+        h,
+        res,
+        robot_radius,
+    };
+    let (mut labels, mut count, mut costs) = merging.merge(labels, count, grid, mc);
+    let mut single_chart_crowding = f64::NAN;
+    if count > 1 {
+        let (est, component) = merging.single_chart(&labels, count, &feasible);
+        single_chart_crowding = est;
+        if est >= params.min_single_crowding {
+            let mut compact: HashMap<u32, u32> = HashMap::new();
+            let mut new_costs = Vec::new();
+            for (k, l) in labels.iter_mut().enumerate() {
+                if let Some(v) = *l {
+                    let key = if component[k] { u32::MAX } else { v };
+                    let next = compact.len() as u32;
+                    let label = *compact.entry(key).or_insert_with(|| {
+                        new_costs.push(if key == u32::MAX {
+                            -est.ln() / std::f64::consts::PI
+                        } else {
+                            costs[v as usize]
+                        });
+                        next
+                    });
+                    *l = Some(label);
+                }
+            }
+            count = compact.len();
+            costs = new_costs;
+        }
+    }
     let mut pieces = vec![
         Piece {
             peak: C64::new(0.0, 0.0),
             peak_clearance: f64::NEG_INFINITY,
             cells: 0,
             aspect: 0.0,
+            crowding_cost: 0.0,
         };
         count
     ];
@@ -176,6 +266,7 @@ pub fn decompose(
     for (i, p) in pieces.iter_mut().enumerate() {
         let members = |k: usize| labels[k] == Some(i as u32);
         p.aspect = geodesic_diameter(&members, w, h, &labels, i) * res / (2.0 * p.peak_clearance);
+        p.crowding_cost = costs[i];
     }
     let doors = doors(grid, &d, &labels);
     Ok(Decomposition {
@@ -183,6 +274,7 @@ pub fn decompose(
         pieces,
         doors,
         robot_radius,
+        single_chart_crowding,
     })
 }
 
@@ -210,18 +302,22 @@ fn watershed(
     let mut roots: Vec<u32> = Vec::with_capacity(8);
     for &k in &order {
         roots.clear();
+        // The cell joins the basin of its highest labelled neighbour (steepest ascent): joining
+        // the basin of highest *peak* instead lets a large room flood through its door along
+        // the low cells that hug the walls of the corridor outside.
+        let mut steepest: Option<(f64, u32)> = None;
         for n in neighbours(k, w, h) {
             if let Some(l) = label[n] {
                 let r = find(&mut parent, l);
                 if !roots.contains(&r) {
                     roots.push(r);
                 }
+                if steepest.is_none_or(|(dn, _)| d[n] > dn) {
+                    steepest = Some((d[n], r));
+                }
             }
         }
-        let Some(&best) = roots
-            .iter()
-            .max_by(|&&a, &&b| peak[a as usize].total_cmp(&peak[b as usize]))
-        else {
+        let Some((_, best)) = steepest else {
             label[k] = Some(parent.len() as u32);
             parent.push(parent.len() as u32);
             peak.push(d[k]);
@@ -237,6 +333,7 @@ fn watershed(
             let merge = d[k] >= SHALLOW * lo || (d[k] >= ratio * lo && d[k] >= door_ratio * hi);
             if o != best && merge {
                 parent[o as usize] = best;
+                peak[best as usize] = hi;
             }
         }
     }
@@ -437,4 +534,210 @@ fn doors(grid: &OccupancyGrid, d: &[f64], labels: &[Option<u32>]) -> Vec<Door> {
         .collect();
     doors.sort_by_key(|x| (x.a, x.b));
     doors
+}
+
+/// Step 3 of the module doc: merging the pieces of steps 1–2 by their crowding cost.
+struct Merging<'a> {
+    d: &'a [f64],
+    w: usize,
+    h: usize,
+    res: f64,
+    robot_radius: f64,
+}
+
+impl Merging<'_> {
+    /// c = d − r, the half-width of the chart's domain at a cell (at least res/2).
+    fn width(&self, k: usize) -> f64 {
+        (self.d[k] - self.robot_radius).max(0.5 * self.res)
+    }
+
+    /// Merges `labels` (of `count` pieces) and returns the new labels, their count and each
+    /// piece's crowding cost.
+    fn merge(
+        &self,
+        labels: Vec<Option<u32>>,
+        count: usize,
+        grid: &OccupancyGrid,
+        max_cost: f64,
+    ) -> (Vec<Option<u32>>, usize, Vec<f64>) {
+        let n = self.w * self.h;
+        // The core of every part: cells with c ≥ half the part's peak c.
+        let mut part_peak = vec![0.0f64; count];
+        for k in 0..n {
+            if let Some(l) = labels[k] {
+                part_peak[l as usize] = part_peak[l as usize].max(self.width(k));
+            }
+        }
+        let core: Vec<bool> = (0..n)
+            .map(|k| labels[k].is_some_and(|l| self.width(k) >= 0.5 * part_peak[l as usize]))
+            .collect();
+        let mut cells: Vec<Vec<usize>> = vec![Vec::new(); count];
+        for k in 0..n {
+            if let Some(l) = labels[k] {
+                cells[l as usize].push(k);
+            }
+        }
+        let mut parent: Vec<usize> = (0..count).collect();
+        fn find(parent: &mut [usize], mut x: usize) -> usize {
+            while parent[x] != x {
+                parent[x] = parent[parent[x]];
+                x = parent[x];
+            }
+            x
+        }
+        let doors = doors(grid, self.d, &labels);
+        let mut order: Vec<&Door> = doors.iter().collect();
+        order.sort_by(|a, b| b.clearance.total_cmp(&a.clearance));
+        // Too small for the robot: into the neighbour behind the widest door.
+        let small = |l: usize| {
+            part_peak[l] + self.robot_radius - FRAC_1_SQRT_2 * self.res
+                < self.robot_radius + self.res
+        };
+        for door in &order {
+            let (a, b) = (find(&mut parent, door.a), find(&mut parent, door.b));
+            if a != b && (small(door.a) || small(door.b)) {
+                let (keep, gone) = if cells[a].len() >= cells[b].len() {
+                    (a, b)
+                } else {
+                    (b, a)
+                };
+                let moved = std::mem::take(&mut cells[gone]);
+                cells[keep].extend(moved);
+                parent[gone] = keep;
+            }
+        }
+        // Too small and behind no door: no robot position worth a chart; dropped.
+        let mut has_door = vec![false; count];
+        for door in &order {
+            has_door[door.a] = true;
+            has_door[door.b] = true;
+        }
+        let dropped: Vec<bool> = (0..count).map(|l| small(l) && !has_door[l]).collect();
+        let mut cost: Vec<f64> = vec![f64::NAN; count];
+        if max_cost > 0.0 {
+            for door in &order {
+                let (a, b) = (find(&mut parent, door.a), find(&mut parent, door.b));
+                if a == b {
+                    continue;
+                }
+                let union: Vec<usize> = cells[a].iter().chain(&cells[b]).copied().collect();
+                let c = self.cost(&union, &core);
+                if c <= max_cost {
+                    let moved = std::mem::take(&mut cells[b]);
+                    cells[a].extend(moved);
+                    parent[b] = a;
+                    cost[a] = c;
+                }
+            }
+        }
+        let mut compact: HashMap<usize, u32> = HashMap::new();
+        let mut out = vec![None; n];
+        for (k, l) in labels.iter().enumerate() {
+            if let Some(l) = *l
+                && !dropped[l as usize]
+            {
+                let r = find(&mut parent, l as usize);
+                let next = compact.len() as u32;
+                out[k] = Some(*compact.entry(r).or_insert(next));
+            }
+        }
+        let mut costs = vec![0.0; compact.len()];
+        for (&root, &i) in &compact {
+            costs[i as usize] = if cost[root].is_nan() {
+                self.cost(&cells[root], &core)
+            } else {
+                cost[root]
+            };
+        }
+        (out, compact.len(), costs)
+    }
+
+    /// The harmonic crowding estimate of one chart for the connected free space around the
+    /// cell of largest clearance, and that component's cells.
+    fn single_chart(
+        &self,
+        labels: &[Option<u32>],
+        count: usize,
+        feasible: &[bool],
+    ) -> (f64, Vec<bool>) {
+        let n = self.w * self.h;
+        let peak = (0..n)
+            .filter(|&k| feasible[k])
+            .max_by(|&a, &b| self.d[a].total_cmp(&self.d[b]).then(b.cmp(&a)))
+            .expect("feasible cells exist");
+        let reach = multi_source(&|k| feasible[k], self.w, self.h, &[peak], f64::INFINITY);
+        let component: Vec<bool> = reach.iter().map(|v| v.is_finite()).collect();
+        let mut part_peak = vec![0.0f64; count];
+        for k in 0..n {
+            if let Some(l) = labels[k] {
+                part_peak[l as usize] = part_peak[l as usize].max(self.width(k));
+            }
+        }
+        let core: Vec<bool> = (0..n)
+            .map(|k| {
+                component[k]
+                    && labels[k].is_some_and(|l| self.width(k) >= 0.5 * part_peak[l as usize])
+            })
+            .collect();
+        let rho = 0.5 * self.width(peak) / self.res;
+        let est = super::crowding::harmonic_crowding(&component, &core, self.w, self.h, peak, rho);
+        (est, component)
+    }
+
+    /// The crowding cost of the piece made of `cells`: max over its core cells of the
+    /// weighted geodesic distance ∫ ds/(2c) from its peak.
+    fn cost(&self, cells: &[usize], core: &[bool]) -> f64 {
+        let Some(&peak) = cells
+            .iter()
+            .max_by(|&&a, &&b| self.d[a].total_cmp(&self.d[b]).then(b.cmp(&a)))
+        else {
+            return 0.0;
+        };
+        // Dense scratch over the whole grid: member flags and distances (∞ = not reached).
+        let n = self.w * self.h;
+        let mut member = vec![false; n];
+        for &k in cells {
+            member[k] = true;
+        }
+        #[derive(PartialEq)]
+        struct Item(f64, usize);
+        impl Eq for Item {}
+        impl PartialOrd for Item {
+            fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+                Some(self.cmp(o))
+            }
+        }
+        impl Ord for Item {
+            fn cmp(&self, o: &Self) -> Ordering {
+                o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
+            }
+        }
+        let mut dist = vec![f64::INFINITY; n];
+        dist[peak] = 0.0;
+        let mut heap = BinaryHeap::from([Item(0.0, peak)]);
+        let mut worst = 0.0f64;
+        while let Some(Item(dk, k)) = heap.pop() {
+            if dk > dist[k] {
+                continue;
+            }
+            if core[k] {
+                worst = worst.max(dk);
+            }
+            let (r, c) = (k / self.w, k % self.w);
+            let wk = 0.5 * self.res / self.width(k);
+            for nb in neighbours(k, self.w, self.h) {
+                if !member[nb] {
+                    continue;
+                }
+                let diagonal = nb / self.w != r && nb % self.w != c;
+                let step = if diagonal { SQRT_2 } else { 1.0 };
+                let nd = dk + step * 0.5 * (wk + 0.5 * self.res / self.width(nb));
+                if nd < dist[nb] {
+                    dist[nb] = nd;
+                    heap.push(Item(nd, nb));
+                }
+            }
+        }
+        worst
+    }
 }

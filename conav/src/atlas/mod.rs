@@ -5,6 +5,7 @@
 //! * [`family`] — the exact crowding family Ω_L = atanh(tanh L · 𝔻) and its map tanh z / tanh L.
 //! * [`decompose`] — the free space cut at narrow places and across long channels
 //!   ([`Decomposition`], the criterion in its doc).
+//! * [`crowding`] — whether one chart serves a free space: the grid harmonic-measure estimate.
 //! * [`chart`] — each piece dilated into its neighbours, masked, traced and mapped ([`Chart`]).
 //! * [`build`] — [`Atlas`]: decomposition + charts, the chart lookup.
 //! * [`route`] — the chart graph, the shortest route, local goals and switching balls.
@@ -46,6 +47,7 @@
 
 pub mod build;
 pub mod chart;
+pub mod crowding;
 pub mod decompose;
 pub mod error;
 pub mod family;

@@ -2,6 +2,11 @@
 //! stage's chart (ẋ = −s·∇φ̃, [`SpeedProfile`]) towards the stage's goal, handed over to the
 //! next stage on entering the switching ball.
 //!
+//! Navigation function per stage: by default the harmonic one (φ_H = e^{−2g}, g the chart's
+//! Green's function with its pole at the stage goal: no parameter, no spurious minimum, one
+//! saddle per obstacle of the chart); Koditschek–Rimon on request, with its exponent chosen
+//! per stage from [`EXPONENT_CANDIDATES`] by the critical-point check.
+//!
 //! Integration: midpoint (RK2) steps of time h with the displacement bounded by 0.4 × the
 //! robot's clearance in the current chart (so no step can leave the chart: the trial point and
 //! the end point both lie within that distance), and, before a hand-over, by half the ball
@@ -13,7 +18,7 @@ use super::build::Atlas;
 use super::route::Route;
 use crate::C64;
 use crate::control::SpeedProfile;
-use crate::navigation::{CriticalPointParams, PulledBack, choose_exponent};
+use crate::navigation::{CriticalPointParams, FunctionKind, PulledBack, choose_exponent};
 use crate::transform::Transformation;
 
 /// Exponents tried per stage, smallest first.
@@ -32,6 +37,8 @@ pub struct AtlasRunParams {
     pub max_step: f64,
     /// Give up after this much time.
     pub max_time: f64,
+    /// The navigation function of every stage (default harmonic).
+    pub function: FunctionKind,
 }
 
 impl Default for AtlasRunParams {
@@ -42,6 +49,7 @@ impl Default for AtlasRunParams {
             goal_tolerance: 1e-3,
             max_step: 0.05,
             max_time: 600.0,
+            function: FunctionKind::Harmonic,
         }
     }
 }
@@ -73,7 +81,8 @@ pub struct AtlasRun {
     pub switches: Vec<Switch>,
     pub reached_goal: bool,
     pub final_distance: f64,
-    /// The exponent used per stage, and whether its critical-point check passed.
+    /// Koditschek–Rimon only: the exponent used per stage, and whether its critical-point
+    /// check passed (empty with the harmonic function, which has no exponent).
     pub exponents: Vec<(u32, bool)>,
 }
 
@@ -105,22 +114,29 @@ impl Atlas {
                 chart: stage.chart,
                 message,
             };
-            let goal_w = chart
-                .map
-                .eval(stage.goal)
-                .map_err(|e| fail(e.to_string()))?
-                .w;
-            let choice = choose_exponent(
-                chart.map.sphere_world(),
-                goal_w,
-                &EXPONENT_CANDIDATES,
-                &CriticalPointParams::default(),
-            )
+            let nav = match params.function {
+                FunctionKind::Harmonic => {
+                    PulledBack::with_function(&chart.map, stage.goal, FunctionKind::Harmonic, 0)
+                }
+                FunctionKind::KoditschekRimon => {
+                    let goal_w = chart
+                        .map
+                        .eval(stage.goal)
+                        .map_err(|e| fail(e.to_string()))?
+                        .w;
+                    let choice = choose_exponent(
+                        chart.map.sphere_world(),
+                        goal_w,
+                        &EXPONENT_CANDIDATES,
+                        &CriticalPointParams::default(),
+                    )
+                    .map_err(|e| fail(e.to_string()))?;
+                    let k = choice.exponent.unwrap_or(EXPONENT_CANDIDATES[7]);
+                    run.exponents.push((k, choice.exponent.is_some()));
+                    PulledBack::new(&chart.map, stage.goal, k)
+                }
+            }
             .map_err(|e| fail(e.to_string()))?;
-            let k = choice.exponent.unwrap_or(EXPONENT_CANDIDATES[7]);
-            run.exponents.push((k, choice.exponent.is_some()));
-            let nav =
-                PulledBack::new(&chart.map, stage.goal, k).map_err(|e| fail(e.to_string()))?;
             let rate = nav.goal_curvature();
             let last = si + 1 == route.stages.len();
             let velocity = |p: C64| -> Result<C64, AtlasError> {

@@ -7,6 +7,12 @@
 //! halfway between the compact evaluator's kept nodes (where a Cauchy sum is least accurate).
 //! The composition is evaluated at every point, so this costs about as many simply connected
 //! map evaluations as sweeps × boundaries per point (run in parallel).
+//!
+//! T′ is compared on the scale of the whole sample: |T′_compact − T′_composed| over the largest
+//! |T′_composed| of the sample. A pointwise relative error is meaningless where |T′| is tiny
+//! (deep in a channel |T′| may be 1e-6 of its largest value, and both evaluators then carry
+//! absolute rounding errors of 1e-16 that are large relative to it), while an absolute error on
+//! the sample's own scale is what the navigation sees: ∇φ̃ = conj(T′)·∇φ(T).
 
 use rayon::prelude::*;
 
@@ -55,7 +61,8 @@ pub struct BandAgreement {
     pub points: usize,
     /// max |T_compact − T_composed|.
     pub value: f64,
-    /// max |T′_compact − T′_composed| / |T′_composed|.
+    /// max |T′_compact − T′_composed| over the band, divided by the largest |T′_composed| of
+    /// the whole sample (see the module doc).
     pub deriv: f64,
 }
 
@@ -72,7 +79,7 @@ impl Agreement {
     pub fn value(&self) -> f64 {
         self.bands.iter().map(|b| b.value).fold(0.0, f64::max)
     }
-    /// max relative T′ difference over all points.
+    /// max T′ difference over all points, relative to the largest |T′| of the sample.
     pub fn deriv(&self) -> f64 {
         self.bands.iter().map(|b| b.deriv).fold(0.0, f64::max)
     }
@@ -135,32 +142,58 @@ pub fn sample(
 ///
 /// Panics if `map` has no composition.
 pub fn measure(map: &ComposedMap, bands: &[(Band, Vec<C64>)]) -> Agreement {
+    let compared: Vec<(Band, Vec<Comparison>)> = bands
+        .iter()
+        .map(|(band, pts)| {
+            let values = pts
+                .par_iter()
+                .map(|&z| Comparison {
+                    z,
+                    compact: map.eval(z),
+                    composed: map.eval_composed(z),
+                })
+                .collect();
+            (*band, values)
+        })
+        .collect();
+    summarize(&compared)
+}
+
+/// One point of the comparison: (T, T′) from both evaluators.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Comparison {
+    pub z: C64,
+    pub compact: (C64, C64),
+    pub composed: (C64, C64),
+}
+
+/// The agreement of the comparisons, by band (T′ on the sample's scale, see the module doc;
+/// a NaN anywhere counts as the worst possible disagreement).
+pub fn summarize(bands: &[(Band, Vec<Comparison>)]) -> Agreement {
+    let scale = bands
+        .iter()
+        .flat_map(|(_, c)| c.iter().map(|c| c.composed.1.norm()))
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, f64::max);
     let mut worst = (0.0f64, C64::new(f64::NAN, f64::NAN));
     let bands = bands
         .iter()
-        .map(|(band, pts)| {
-            let diffs: Vec<(f64, f64, C64)> = pts
-                .par_iter()
-                .map(|&z| {
-                    let (t, dt) = map.eval(z);
-                    let (tc, dtc) = map.eval_composed(z);
-                    ((t - tc).norm(), (dt - dtc).norm() / dtc.norm(), z)
-                })
-                .collect();
+        .map(|(band, comparisons)| {
             let mut out = BandAgreement {
                 band: *band,
-                points: pts.len(),
+                points: comparisons.len(),
                 value: 0.0,
                 deriv: 0.0,
             };
-            for (value, deriv, z) in diffs {
-                // NaN counts as the worst possible disagreement.
+            for c in comparisons {
+                let value = (c.compact.0 - c.composed.0).norm();
+                let deriv = (c.compact.1 - c.composed.1).norm() / scale;
                 let value = if value.is_nan() { f64::INFINITY } else { value };
                 let deriv = if deriv.is_nan() { f64::INFINITY } else { deriv };
                 out.value = out.value.max(value);
                 out.deriv = out.deriv.max(deriv);
                 if value > worst.0 {
-                    worst = (value, z);
+                    worst = (value, c.z);
                 }
             }
             out
@@ -187,12 +220,12 @@ fn halton(mut k: usize, b: usize) -> f64 {
 /// falls back to every node. Why: the full compact sum agrees to ~1e-14 on every test domain;
 /// 1e-12 leaves room for rounding and flags real loss.
 pub const RESAMPLED_VALUE_TOL: f64 = 1e-12;
-/// The same for the relative T′ difference.
+/// The same for the T′ difference (on the sample's scale).
 pub const RESAMPLED_DERIV_TOL: f64 = 1e-10;
 /// Largest |T_compact − T_composed| a build may show at all (the accuracy the compact
 /// evaluator promises).
 pub const COMPACT_VALUE_TOL: f64 = 1e-10;
-/// The same for the relative T′ difference.
+/// The same for the T′ difference (on the sample's scale).
 pub const COMPACT_DERIV_TOL: f64 = 1e-8;
 
 /// What a build says about its compact evaluator.
@@ -272,4 +305,65 @@ pub fn resample_checked(
         agreement: Some(agreement),
         fallback,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(z: f64, dw: f64, error: f64) -> Comparison {
+        let z = C64::new(z, 0.0);
+        Comparison {
+            z,
+            compact: (z, C64::new(dw + error, 0.0)),
+            composed: (z, C64::new(dw, 0.0)),
+        }
+    }
+
+    /// Rounding-size errors where |T′| is tiny pass; the same relative error where |T′| is
+    /// large fails (the old pointwise-relative check failed the first and passed neither more).
+    #[test]
+    fn t_prime_is_compared_on_the_sample_scale() {
+        // |T′| from 1 down to 1e-11, each with an absolute error of 1e-16 (relative 1e-5 at
+        // the smallest): the crowded end of a chart, computed to rounding.
+        let fine: Vec<Comparison> = (0..12)
+            .map(|k| at(k as f64, 10f64.powi(-k), 1e-16))
+            .collect();
+        let a = summarize(&[(Band::Interior, fine.clone())]);
+        assert!(
+            a.deriv() <= 1.01e-16 && a.deriv() < COMPACT_DERIV_TOL,
+            "deriv {:.2e}",
+            a.deriv()
+        );
+        // A real disagreement: 1e-6 relative where |T′| is largest.
+        let mut bad = fine;
+        bad[0] = at(0.0, 1.0, 1e-6);
+        let a = summarize(&[(Band::Interior, bad)]);
+        assert!(
+            (a.deriv() - 1e-6).abs() < 1e-12 && a.deriv() > COMPACT_DERIV_TOL,
+            "deriv {:.2e}",
+            a.deriv()
+        );
+        // And one where |T′| is a thousandth of the largest: 1e-5 relative there is 1e-8 on
+        // the sample's scale, still caught by the resampling check.
+        let mut mid: Vec<Comparison> = (0..4).map(|k| at(k as f64, 1.0, 0.0)).collect();
+        mid.push(at(5.0, 1e-3, 1e-8));
+        let a = summarize(&[(Band::Interior, mid)]);
+        assert!(
+            a.deriv() > RESAMPLED_DERIV_TOL,
+            "deriv {:.2e} not flagged",
+            a.deriv()
+        );
+    }
+
+    #[test]
+    fn nan_is_the_worst_disagreement() {
+        let mut c = vec![at(0.0, 1.0, 0.0)];
+        c.push(Comparison {
+            compact: (C64::new(f64::NAN, 0.0), C64::new(f64::NAN, 0.0)),
+            ..at(1.0, 1.0, 0.0)
+        });
+        let a = summarize(&[(Band::Interior, c)]);
+        assert!(a.value().is_infinite() && a.deriv().is_infinite());
+    }
 }

@@ -18,7 +18,7 @@ pub enum MapError {
     #[error(transparent)]
     Koebe(#[from] KoebeError),
     #[error(
-        "the compact evaluator disagrees with the composition by {value:.3e} (T′ relative {deriv:.3e}) near ({x}, {y}); the boundaries are probably under-resolved: try more nodes",
+        "the compact evaluator disagrees with the composition by {value:.3e} (T′ by {deriv:.3e} of its largest value) near ({x}, {y}): the boundary data are under-resolved there at the node counts the build reached",
         value = .agreement.value(), deriv = .agreement.deriv(), x = .agreement.worst_point.re, y = .agreement.worst_point.im
     )]
     CompactMismatch { agreement: Box<Agreement> },
