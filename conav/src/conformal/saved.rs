@@ -77,7 +77,10 @@ pub enum LoadError {
     Truncated { bytes: usize },
     #[error("the map file is not valid JSON or lacks a field: {message}")]
     Malformed { message: String },
-    #[error("not a conav map file: format {found:?}, expected \"{FORMAT}\"")]
+    #[error(
+        "not a conav map file: {}, expected \"format\": \"{FORMAT}\"",
+        .found.as_ref().map_or("no \"format\" field".to_string(), |f| format!("\"format\": {f:?}"))
+    )]
     NotAMapFile { found: Option<String> },
     #[error(
         "unsupported map file version {found} (this conav reads version {FORMAT_VERSION}): rebuild the map"
