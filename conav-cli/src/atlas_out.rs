@@ -7,7 +7,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use conav::atlas::{Atlas, AtlasRun, AtlasSample, Switch, atlas_figure};
 use conav::conformal::{ConformalMap, NodeCount};
 use conav::figures::{NavigationFigureParams, sphere_world_figure};
@@ -42,12 +42,19 @@ pub fn obtain_world(
             .map(|m| World::Map(Box::new(m)));
     }
     if let Some(file) = saved {
-        bail!(
-            "{}: this scene is covered by an atlas of charts, and saved maps hold one chart: \
-             run without --map {} (or set workspace.atlas = \"off\" for one map)",
-            path.display(),
-            file.display()
-        );
+        let grid = scene
+            .grid
+            .as_ref()
+            .expect("wants_atlas holds for grid scenes only");
+        let atlas = Atlas::load(file, &grid.grid, scene.robot_radius.unwrap_or(0.0), &params)
+            .with_context(|| {
+                format!(
+                    "loading the atlas {} for {}",
+                    file.display(),
+                    path.display()
+                )
+            })?;
+        return Ok(World::Atlas(Box::new(atlas)));
     }
     if let Some(n) = nodes {
         params.charts.koebe.nodes = NodeCount::Fixed(n);

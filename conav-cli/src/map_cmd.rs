@@ -39,6 +39,10 @@ pub struct MapArgs {
 
 pub fn run(args: &MapArgs) -> Result<()> {
     let scene = load_scene(&args.scene)?;
+    let atlas_params = conav::mission::atlas::atlas_params(&scene);
+    if conav::mission::atlas::wants_atlas(&scene, &atlas_params.decompose) {
+        return run_atlas(args, &scene);
+    }
     if let Some(dir) = &args.figure {
         let mut staged = crate::output::Staged::default();
         let map = crate::figures_out::add_sweep_figures(
@@ -56,10 +60,6 @@ pub fn run(args: &MapArgs) -> Result<()> {
             println!("wrote {} figure files to {}", written.len(), dir.display());
         }
         return Ok(());
-    }
-    let atlas_params = conav::mission::atlas::atlas_params(&scene);
-    if conav::mission::atlas::wants_atlas(&scene, &atlas_params.decompose) {
-        return run_atlas(args, &scene);
     }
     let built = build_map(&scene, args.nodes);
     match built {
@@ -114,7 +114,6 @@ pub fn run(args: &MapArgs) -> Result<()> {
 /// `conav map` on a scene covered by an atlas: every chart built and reported.
 fn run_atlas(args: &MapArgs, scene: &Scene) -> Result<()> {
     for (flag, given) in [
-        ("--save", args.save.is_some()),
         ("--figure", args.figure.is_some()),
         ("--timing", args.timing),
     ] {
@@ -130,6 +129,11 @@ fn run_atlas(args: &MapArgs, scene: &Scene) -> Result<()> {
         crate::atlas_out::World::Atlas(atlas) => atlas,
         crate::atlas_out::World::Map(_) => anyhow::bail!("expected an atlas"),
     };
+    if let Some(file) = &args.save {
+        atlas
+            .save(file)
+            .with_context(|| format!("saving the atlas to {}", file.display()))?;
+    }
     if args.json {
         let mut v = conav::report::atlas_json(&atlas);
         if let Some(grid) = conav::report::grid_json(scene) {
@@ -138,6 +142,13 @@ fn run_atlas(args: &MapArgs, scene: &Scene) -> Result<()> {
         println!("{v}");
     } else {
         crate::atlas_out::print_atlas(scene, &atlas);
+        if let Some(file) = &args.save {
+            println!(
+                "saved the atlas ({} charts) to {}",
+                atlas.charts.len(),
+                file.display()
+            );
+        }
     }
     Ok(())
 }

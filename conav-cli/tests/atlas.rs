@@ -136,11 +136,80 @@ fn eval_names_the_chart_and_marks_points_outside() {
 }
 
 #[test]
+fn a_saved_atlas_is_reused_and_checked() {
+    let dir = temp_dir("atlas-saved");
+    let file = dir.join("building.atlas.json");
+    let out = conav(&["map", SCENE, "--save", file.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(stdout(&out).contains("saved the atlas"), "{}", stdout(&out));
+    let points = temp_file("atlas-saved", "p.csv", "x,y\n1.5,1.0\n2.5,7.5\n13,8\n");
+    let eval = |extra: &[&str]| {
+        let mut args = vec!["eval", SCENE, "--points", points.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        let out = conav(&args);
+        assert!(out.status.success(), "{}", stderr(&out));
+        stdout(&out)
+    };
+    // The loaded atlas answers bit for bit as the one built.
+    assert_eq!(eval(&[]), eval(&["--map", file.to_str().unwrap()]));
+    let sim = dir.join("sim");
+    let out = conav(&[
+        "simulate",
+        SCENE,
+        "--map",
+        file.to_str().unwrap(),
+        "--out",
+        sim.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    // Another scene's grid, or a map of one chart, is refused naming the reason.
+    let office = conav(&[
+        "eval",
+        "scenes/office/office.toml",
+        "--points",
+        points.to_str().unwrap(),
+        "--map",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(office.status.code(), Some(1));
+    let err = stderr(&office);
+    assert!(
+        err.contains("conav-atlas") || err.contains("another map"),
+        "{err}"
+    );
+    let truncated = dir.join("truncated.json");
+    let bytes = std::fs::read(&file).unwrap();
+    std::fs::write(&truncated, &bytes[..bytes.len() / 2]).unwrap();
+    let bad = conav(&[
+        "eval",
+        SCENE,
+        "--points",
+        points.to_str().unwrap(),
+        "--map",
+        truncated.to_str().unwrap(),
+    ]);
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(
+        stderr(&bad).contains("not a saved atlas"),
+        "{}",
+        stderr(&bad)
+    );
+}
+
+#[test]
 fn one_map_options_are_refused_with_the_reason() {
-    let file = temp_file("atlas-save", "m.json", "");
+    let dir = temp_dir("atlas-refused");
+    let points = temp_file("atlas-refused", "p.csv", "x,y\n0.1,0.1\n");
     for args in [
-        vec!["map", SCENE, "--save", file.to_str().unwrap()],
-        vec!["simulate", SCENE, "--map", file.to_str().unwrap()],
+        vec!["map", SCENE, "--figure", dir.to_str().unwrap()],
+        vec!["map", SCENE, "--timing"],
+        vec![
+            "eval",
+            SCENE,
+            "--points",
+            points.to_str().unwrap(),
+            "--inverse",
+        ],
     ] {
         let out = conav(&args);
         assert_eq!(out.status.code(), Some(1), "{args:?}");

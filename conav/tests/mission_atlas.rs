@@ -181,3 +181,51 @@ fn a_start_in_a_sealed_room_is_refused_naming_it() {
     eprintln!("{err}");
     assert!(err.contains("robots[0]"), "{err}");
 }
+
+#[test]
+fn a_saved_atlas_loads_bit_for_bit_and_checks_its_grid() {
+    let scene = scene("harmonic", "");
+    let params = atlas_params(&scene);
+    let atlas = build_atlas(&scene, &params).unwrap();
+    let text = atlas.to_json().unwrap();
+    let grid = samples::dumbbell();
+    let loaded = conav::atlas::Atlas::from_json(&text, &grid, RADIUS, &params).unwrap();
+    assert_eq!(loaded.charts.len(), atlas.charts.len());
+    use conav::transform::Transformation;
+    for (a, b) in atlas.charts.iter().zip(&loaded.charts) {
+        assert_eq!(a.piece, b.piece);
+        for z in [C64::new(1.5, 1.0), C64::new(4.3, 2.0), C64::new(7.0, 3.0)] {
+            if let (Ok(x), Ok(y)) = (a.map.eval(z), b.map.eval(z)) {
+                assert_eq!((x.w, x.dw), (y.w, y.dw), "chart {} at {z}", a.piece);
+            }
+        }
+    }
+    let (s, g) = (C64::new(1.5, 1.0), C64::new(7.5, 3.0));
+    assert_eq!(atlas.route(s, g).unwrap(), loaded.route(s, g).unwrap());
+    // Another grid, another radius, another format: named.
+    let mut other = grid.clone();
+    // A 0.3 m box (not a speck, which speck removal would clear).
+    for i in 0..6 {
+        for j in 0..6 {
+            let c = other
+                .cell_at(C64::new(7.0 + 0.05 * i as f64, 1.0 + 0.05 * j as f64))
+                .unwrap();
+            other.set(c, conav::occupancy::Cell::Occupied);
+        }
+    }
+    let error = |r: Result<conav::atlas::Atlas, conav::atlas::SavedAtlasError>| match r {
+        Ok(_) => panic!("loaded"),
+        Err(e) => e.to_string(),
+    };
+    let err = error(conav::atlas::Atlas::from_json(
+        &text, &other, RADIUS, &params,
+    ));
+    assert!(err.contains("saved for another map"), "{err}");
+    let err = error(conav::atlas::Atlas::from_json(&text, &grid, 0.25, &params));
+    assert!(err.contains("robot radius 0.2"), "{err}");
+    let map_text = atlas.charts[0].map.to_json().unwrap();
+    let err = error(conav::atlas::Atlas::from_json(
+        &map_text, &grid, RADIUS, &params,
+    ));
+    assert!(err.contains("\"format\": \"conav-map\""), "{err}");
+}

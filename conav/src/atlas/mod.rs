@@ -11,6 +11,7 @@
 //! * [`route`] — the chart graph, the shortest route, local goals and switching balls.
 //! * [`run`] — a kinematic robot driven through the route, with its hand-overs.
 //! * [`figure`] — the atlas drawn: walls, chart outlines, doors, runs with balls and switches.
+//! * [`saved`] — saved atlases: every chart's region and map in one versioned JSON file.
 //! * [`samples`] — synthetic buildings: a two-room dumbbell, a corridor with three rooms.
 //! * [`error`] — [`AtlasError`].
 //!
@@ -56,6 +57,7 @@ pub mod figure;
 pub mod route;
 pub mod run;
 pub mod samples;
+pub mod saved;
 
 pub use build::{Atlas, AtlasParams};
 pub use chart::{Chart, ChartParams, ChartReport};
@@ -66,3 +68,4 @@ pub use family::{stadium, stadium_curve, stadium_map};
 pub use figure::atlas_figure;
 pub use route::{Route, Stage};
 pub use run::{AtlasRun, AtlasRunParams, AtlasSample, Switch};
+pub use saved::SavedAtlasError;

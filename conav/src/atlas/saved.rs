@@ -1,0 +1,366 @@
+//! Saved atlases: every chart's region and map in one versioned JSON file, so a building's
+//! charts are built once and reused (`conav map --save`, `--map`).
+//!
+//! ```text
+//! {
+//!   "format": "conav-atlas", "version": 1, "generator": "conav 0.1.0",
+//!   "grid": { "width", "height", "resolution", "origin", "cells": "fnv1a64:…" },
+//!   "robot_radius": 0.2,
+//!   "charts": [ { "piece", "center", "aspect", "crowding_estimate", "crowding", "clearance",
+//!                 "build_seconds", "outer": [[re, im], …], "holes": [[[re, im], …], …],
+//!                 "map": "<the chart's saved map, conformal::saved's format, as text>" }, … ],
+//!   "failed": [ { "piece", "stage": "workspace" | "map", "message" }, … ]
+//! }
+//! ```
+//!
+//! A chart's region is stored as the Fourier coefficients c_{−K..=K} of its smooth
+//! boundaries, so the loaded region is the same geometry bit for bit and each chart map's own
+//! fingerprint check holds. Loading checks the grid (size, resolution, origin and a hash of
+//! every cell) and the robot radius against the scene's, decomposes the grid again (a fast,
+//! deterministic step: the routes need the pieces and doors) and loads every chart's map.
+
+use super::build::{Atlas, AtlasParams};
+use super::chart::{Chart, ChartReport};
+use super::decompose::decompose;
+use super::error::AtlasError;
+use crate::C64;
+use crate::conformal::ConformalMap;
+use crate::geometry::{Region, Shape, SmoothCurve};
+use crate::occupancy::{CellIndex, DistanceField, OccupancyGrid, remove_specks};
+use crate::transform::BoundaryRole;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The `format` of a saved atlas.
+pub const ATLAS_FORMAT: &str = "conav-atlas";
+/// The version written and read.
+pub const ATLAS_VERSION: u64 = 1;
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AtlasFile {
+    format: String,
+    version: u64,
+    generator: String,
+    grid: GridStamp,
+    robot_radius: f64,
+    build_seconds: f64,
+    charts: Vec<ChartFile>,
+    failed: Vec<FailedFile>,
+}
+
+#[derive(Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+struct GridStamp {
+    width: usize,
+    height: usize,
+    resolution: f64,
+    origin: [f64; 2],
+    cells: String,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ChartFile {
+    piece: usize,
+    center: [f64; 2],
+    aspect: f64,
+    crowding_estimate: f64,
+    crowding: f64,
+    clearance: f64,
+    build_seconds: f64,
+    outer: Vec<[f64; 2]>,
+    holes: Vec<Vec<[f64; 2]>>,
+    map: String,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FailedFile {
+    piece: usize,
+    stage: String,
+    message: String,
+}
+
+/// Why an atlas could not be saved or loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum SavedAtlasError {
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("not a saved atlas: {0}")]
+    Format(String),
+    #[error(
+        "the atlas was saved for another map ({saved}); this scene's map is {here}: build it again"
+    )]
+    OtherGrid { saved: String, here: String },
+    #[error("the atlas was saved for robot radius {saved}, this scene has {here}: build it again")]
+    OtherRadius { saved: f64, here: f64 },
+    #[error("chart {chart}: {message}")]
+    Chart { chart: usize, message: String },
+    #[error("the saved atlas's grid decomposes differently now: {0}")]
+    Decompose(AtlasError),
+}
+
+impl Atlas {
+    /// The saved-atlas text (see the module doc).
+    pub fn to_json(&self) -> Result<String, SavedAtlasError> {
+        let charts = self
+            .charts
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let region = c.region();
+                let coefficients = |role| match region.shape(role) {
+                    Shape::Smooth(curve) => Ok(coefficients_of(curve)),
+                    _ => Err(SavedAtlasError::Chart {
+                        chart: i,
+                        message: "a chart boundary is not a smooth traced curve".to_string(),
+                    }),
+                };
+                let map = c.map.to_json().map_err(|e| SavedAtlasError::Chart {
+                    chart: i,
+                    message: e.to_string(),
+                })?;
+                Ok(ChartFile {
+                    piece: c.piece,
+                    center: [c.center.re, c.center.im],
+                    aspect: c.report.aspect,
+                    crowding_estimate: c.report.crowding_estimate,
+                    crowding: c.report.crowding,
+                    clearance: c.report.clearance,
+                    build_seconds: c.report.build_seconds,
+                    outer: coefficients(BoundaryRole::Outer)?,
+                    holes: (0..region.obstacle_count())
+                        .map(|k| coefficients(BoundaryRole::Obstacle(k)))
+                        .collect::<Result<_, _>>()?,
+                    map,
+                })
+            })
+            .collect::<Result<Vec<_>, SavedAtlasError>>()?;
+        let failed = self
+            .failed
+            .iter()
+            .filter_map(|e| match e {
+                AtlasError::ChartWorkspace { chart, message } => Some(FailedFile {
+                    piece: *chart,
+                    stage: "workspace".to_string(),
+                    message: message.clone(),
+                }),
+                AtlasError::ChartMap { chart, message } => Some(FailedFile {
+                    piece: *chart,
+                    stage: "map".to_string(),
+                    message: message.clone(),
+                }),
+                _ => None,
+            })
+            .collect();
+        let file = AtlasFile {
+            format: ATLAS_FORMAT.to_string(),
+            version: ATLAS_VERSION,
+            generator: format!("conav {}", env!("CARGO_PKG_VERSION")),
+            grid: stamp(&self.grid),
+            robot_radius: self.decomposition.robot_radius,
+            build_seconds: self.build_seconds,
+            charts,
+            failed,
+        };
+        Ok(serde_json::to_string(&file).expect("the atlas file is plain data") + "\n")
+    }
+
+    /// Writes the atlas to `path` atomically (a temporary file beside it, then a rename).
+    pub fn save(&self, path: impl AsRef<Path>) -> Result<(), SavedAtlasError> {
+        let path = path.as_ref();
+        let text = self.to_json()?;
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "atlas".to_string());
+        let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+        let written = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path));
+        written.map_err(|source| {
+            let _ = std::fs::remove_file(&tmp);
+            SavedAtlasError::Io {
+                path: path.to_path_buf(),
+                source,
+            }
+        })
+    }
+
+    /// Reads an atlas saved for `grid` (as read, before speck removal) and `robot_radius`,
+    /// decomposed with `params` as when it was built.
+    pub fn load(
+        path: impl AsRef<Path>,
+        grid: &OccupancyGrid,
+        robot_radius: f64,
+        params: &AtlasParams,
+    ) -> Result<Atlas, SavedAtlasError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| SavedAtlasError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Atlas::from_json(&text, grid, robot_radius, params)
+    }
+
+    /// An atlas from saved-atlas text (see [`Atlas::load`]).
+    pub fn from_json(
+        text: &str,
+        grid: &OccupancyGrid,
+        robot_radius: f64,
+        params: &AtlasParams,
+    ) -> Result<Atlas, SavedAtlasError> {
+        let value: serde_json::Value = serde_json::from_str(text)
+            .map_err(|e| SavedAtlasError::Format(format!("JSON: {e}")))?;
+        match value.get("format").and_then(|f| f.as_str()) {
+            Some(ATLAS_FORMAT) => {}
+            Some(other) => {
+                return Err(SavedAtlasError::Format(format!(
+                    "\"format\": {other:?}, expected {ATLAS_FORMAT:?} (a map of one chart is loaded for a scene with workspace.atlas = \"off\")"
+                )));
+            }
+            None => {
+                return Err(SavedAtlasError::Format(format!(
+                    "no \"format\" field, expected {ATLAS_FORMAT:?}"
+                )));
+            }
+        }
+        let file: AtlasFile =
+            serde_json::from_value(value).map_err(|e| SavedAtlasError::Format(e.to_string()))?;
+        if file.version != ATLAS_VERSION {
+            return Err(SavedAtlasError::Format(format!(
+                "version {}, this conav reads version {ATLAS_VERSION}",
+                file.version
+            )));
+        }
+        let mut cleaned = grid.clone();
+        remove_specks(&mut cleaned, params.charts.grid.free_space.min_speck_cells);
+        let here = stamp(&cleaned);
+        if file.grid != here {
+            return Err(SavedAtlasError::OtherGrid {
+                saved: describe(&file.grid),
+                here: describe(&here),
+            });
+        }
+        if file.robot_radius != robot_radius {
+            return Err(SavedAtlasError::OtherRadius {
+                saved: file.robot_radius,
+                here: robot_radius,
+            });
+        }
+        let field = DistanceField::compute(&cleaned);
+        let decomposition = decompose(&field, robot_radius, &params.decompose)
+            .map_err(SavedAtlasError::Decompose)?;
+        let charts = file
+            .charts
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let fail = |message: String| SavedAtlasError::Chart { chart: i, message };
+                if c.piece >= decomposition.pieces.len() {
+                    return Err(fail(format!(
+                        "piece {} of {} pieces: the decomposition changed",
+                        c.piece,
+                        decomposition.pieces.len()
+                    )));
+                }
+                let curve = |coefficients: &[[f64; 2]]| {
+                    let c: Vec<C64> = coefficients
+                        .iter()
+                        .map(|&[re, im]| C64::new(re, im))
+                        .collect();
+                    if c.len() % 2 == 0 {
+                        return Err(fail("a boundary has an even number of coefficients".into()));
+                    }
+                    SmoothCurve::from_coefficients("chart contour", c)
+                        .map(Shape::from)
+                        .map_err(|e| fail(e.to_string()))
+                };
+                let region = Region::new(
+                    curve(&c.outer)?,
+                    c.holes.iter().map(|h| curve(h)).collect::<Result<_, _>>()?,
+                )
+                .map_err(|e| fail(e.to_string()))?;
+                let map =
+                    ConformalMap::from_json(&c.map, &region).map_err(|e| fail(e.to_string()))?;
+                let r = map.report();
+                let report = ChartReport {
+                    termination: r.termination,
+                    sweeps: r.sweeps,
+                    best_change: r.best_change(),
+                    nodes: r.nodes.clone(),
+                    aspect: c.aspect,
+                    crowding_estimate: c.crowding_estimate,
+                    crowding: c.crowding,
+                    clearance: c.clearance,
+                    build_seconds: c.build_seconds,
+                };
+                Ok(Chart {
+                    piece: c.piece,
+                    center: C64::new(c.center[0], c.center[1]),
+                    map,
+                    report,
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let failed = file
+            .failed
+            .into_iter()
+            .map(|f| match f.stage.as_str() {
+                "workspace" => AtlasError::ChartWorkspace {
+                    chart: f.piece,
+                    message: f.message,
+                },
+                _ => AtlasError::ChartMap {
+                    chart: f.piece,
+                    message: f.message,
+                },
+            })
+            .collect();
+        Ok(Atlas {
+            grid: cleaned,
+            field,
+            decomposition,
+            charts,
+            failed,
+            build_seconds: file.build_seconds,
+        })
+    }
+}
+
+fn coefficients_of(curve: &SmoothCurve) -> Vec<[f64; 2]> {
+    let k = curve.max_frequency() as isize;
+    (-k..=k)
+        .map(|j| {
+            let c = curve.coefficient(j);
+            [c.re, c.im]
+        })
+        .collect()
+}
+
+/// The grid's size, resolution, origin and an FNV-1a hash of its cells (after speck removal).
+fn stamp(grid: &OccupancyGrid) -> GridStamp {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for row in 0..grid.height() {
+        for col in 0..grid.width() {
+            hash ^= grid.cell(CellIndex::new(row, col)) as u64;
+            hash = hash.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    GridStamp {
+        width: grid.width(),
+        height: grid.height(),
+        resolution: grid.resolution(),
+        origin: [grid.origin().re, grid.origin().im],
+        cells: format!("fnv1a64:{hash:016x}"),
+    }
+}
+
+fn describe(s: &GridStamp) -> String {
+    format!(
+        "{}×{} cells of {} at ({}, {}), cells {}",
+        s.width, s.height, s.resolution, s.origin[0], s.origin[1], s.cells
+    )
+}
