@@ -63,7 +63,7 @@ pub fn obtain_world(
         .with_context(|| format!("building the atlas of {}", path.display()))?;
     for failure in &atlas.failed {
         eprintln!(
-            "warning: {}: {failure} (no route passes through it)",
+            "warning: {}: {failure}; routes avoid that piece",
             path.display()
         );
     }
