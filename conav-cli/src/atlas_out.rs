@@ -11,7 +11,7 @@ use anyhow::{Context, Result};
 use conav::atlas::{Atlas, AtlasRun, AtlasSample, Switch, atlas_figure};
 use conav::conformal::{ConformalMap, NodeCount};
 use conav::figures::{NavigationFigureParams, sphere_world_figure};
-use conav::mission::atlas::{atlas_params, build_atlas, wants_atlas};
+use conav::mission::atlas::{build_atlas, plan_atlas};
 use conav::mission::{AtlasMission, ChartedRun, Verdict};
 use conav::scene::Scene;
 use conav::transform::{EvalError, MapValue, Transformation};
@@ -36,18 +36,13 @@ pub fn obtain_world(
     saved: Option<&Path>,
     nodes: Option<usize>,
 ) -> Result<World> {
-    let mut params = atlas_params(scene);
-    if !wants_atlas(scene, &params.decompose) {
+    let Some(mut plan) = plan_atlas(scene) else {
         return crate::map_cmd::obtain_map(scene, path, saved, nodes)
             .map(|m| World::Map(Box::new(m)));
-    }
+    };
     if let Some(file) = saved {
-        let grid = scene
-            .grid
-            .as_ref()
-            .expect("wants_atlas holds for grid scenes only");
-        let atlas = Atlas::load(file, &grid.grid, scene.robot_radius.unwrap_or(0.0), &params)
-            .with_context(|| {
+        let atlas =
+            Atlas::load(file, &plan.grid, plan.robot_radius, &plan.params).with_context(|| {
                 format!(
                     "loading the atlas {} for {}",
                     file.display(),
@@ -57,10 +52,10 @@ pub fn obtain_world(
         return Ok(World::Atlas(Box::new(atlas)));
     }
     if let Some(n) = nodes {
-        params.charts.koebe.nodes = NodeCount::Fixed(n);
+        plan.params.charts.koebe.nodes = NodeCount::Fixed(n);
     }
-    let atlas = build_atlas(scene, &params)
-        .with_context(|| format!("building the atlas of {}", path.display()))?;
+    let atlas =
+        build_atlas(&plan).with_context(|| format!("building the atlas of {}", path.display()))?;
     for failure in &atlas.failed {
         eprintln!(
             "warning: {}: {failure}; routes avoid that piece",

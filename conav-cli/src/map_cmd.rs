@@ -39,8 +39,7 @@ pub struct MapArgs {
 
 pub fn run(args: &MapArgs) -> Result<()> {
     let scene = load_scene(&args.scene)?;
-    let atlas_params = conav::mission::atlas::atlas_params(&scene);
-    if conav::mission::atlas::wants_atlas(&scene, &atlas_params.decompose) {
+    if conav::mission::atlas::plan_atlas(&scene).is_some() {
         return run_atlas(args, &scene);
     }
     if let Some(dir) = &args.figure {

@@ -5,9 +5,8 @@
 //! stage's Lyapunov function never rises.
 
 use conav::C64;
-use conav::atlas::DecomposeParams;
 use conav::atlas::samples;
-use conav::mission::atlas::{atlas_params, build_atlas, wants_atlas};
+use conav::mission::atlas::{build_atlas, plan_atlas};
 use conav::mission::{AtlasMission, ChartedRun};
 use conav::scene::Scene;
 
@@ -93,8 +92,8 @@ fn every_model_crosses_the_door_on_both_functions() {
     // atlas (issue 11), so it is checked on the harmonic function.
     for function in ["koditschek-rimon", "harmonic"] {
         let scene = scene(function, "");
-        assert!(wants_atlas(&scene, &DecomposeParams::default()));
-        let atlas = build_atlas(&scene, &atlas_params(&scene)).unwrap();
+        let plan = plan_atlas(&scene).expect("the dumbbell needs an atlas");
+        let atlas = build_atlas(&plan).unwrap();
         assert_eq!(atlas.charts.len(), 2);
         let mission = AtlasMission::from_scene(&atlas, &scene).unwrap();
         let runs = mission.run().unwrap();
@@ -121,7 +120,7 @@ fn every_model_crosses_the_door_on_both_functions() {
 }
 
 #[test]
-fn atlas_off_keeps_one_chart_and_non_grid_scenes_never_ask() {
+fn atlas_off_keeps_one_chart_and_curves_are_rasterised() {
     let off = scene("harmonic", "").atlas;
     assert_eq!(off, conav::scene::AtlasChoice::Auto);
     let text = r#"
@@ -133,17 +132,8 @@ fn atlas_off_keeps_one_chart_and_non_grid_scenes_never_ask() {
         goal = [7.5, 3.0]
     "#;
     let scene = Scene::from_toml_with_grid(text, "off", &samples::dumbbell()).unwrap();
-    assert!(!wants_atlas(&scene, &DecomposeParams::default()));
+    assert!(plan_atlas(&scene).is_none());
     let disk = Scene::from_toml_str(
-        r#"
-        [workspace]
-        boundary = { shape = "circle", center = [0, 0], radius = 1 }
-        "#,
-        "disk",
-    )
-    .unwrap();
-    assert!(!wants_atlas(&disk, &DecomposeParams::default()));
-    let err = Scene::from_toml_str(
         r#"
         [workspace]
         boundary = { shape = "circle", center = [0, 0], radius = 1 }
@@ -151,9 +141,30 @@ fn atlas_off_keeps_one_chart_and_non_grid_scenes_never_ask() {
         "#,
         "disk",
     )
-    .unwrap_err()
-    .to_string();
-    assert!(err.contains("workspace.atlas is for grid maps"), "{err}");
+    .unwrap();
+    assert!(plan_atlas(&disk).is_none());
+    for shipped in ["paper-fig1", "paper-fig2", "paper-fig4", "twelve-ellipses"] {
+        let path = format!("{}/../scenes/{shipped}.toml", env!("CARGO_MANIFEST_DIR"));
+        let scene = Scene::load(&path).unwrap();
+        assert_eq!(scene.atlas, conav::scene::AtlasChoice::Off, "{shipped}");
+    }
+    // A workspace of curves is rasterised to be decomposed when asked (a disk is one chart
+    // anyway): a dumbbell of two rooms joined by a narrow channel is several.
+    let dumbbell = Scene::from_toml_str(
+        r#"
+        [workspace]
+        boundary = { shape = "polygon", vertices = [[0, 0], [4, 0], [4, 1.8], [4.6, 1.8], [4.6, 0], [8.6, 0], [8.6, 4], [4.6, 4], [4.6, 2.2], [4, 2.2], [4, 4], [0, 4]], corner_radius = 0.05 }
+        atlas = "auto"
+        "#,
+        "polygon dumbbell",
+    )
+    .unwrap();
+    let plan = plan_atlas(&dumbbell).expect("a polygon dumbbell needs an atlas");
+    assert!((plan.robot_radius - 8.6 / 400.0).abs() < 1e-12);
+    let atlas = build_atlas(&plan).unwrap();
+    assert!(atlas.charts.len() >= 2, "{} charts", atlas.charts.len());
+    let route = atlas.route(C64::new(1.0, 1.0), C64::new(7.5, 3.0)).unwrap();
+    assert!(route.switches() >= 1);
 }
 
 #[test]
@@ -185,11 +196,11 @@ fn a_start_in_a_sealed_room_is_refused_naming_it() {
 #[test]
 fn a_saved_atlas_loads_bit_for_bit_and_checks_its_grid() {
     let scene = scene("harmonic", "");
-    let params = atlas_params(&scene);
-    let atlas = build_atlas(&scene, &params).unwrap();
+    let plan = plan_atlas(&scene).unwrap();
+    let (params, atlas) = (&plan.params, build_atlas(&plan).unwrap());
     let text = atlas.to_json().unwrap();
     let grid = samples::dumbbell();
-    let loaded = conav::atlas::Atlas::from_json(&text, &grid, RADIUS, &params).unwrap();
+    let loaded = conav::atlas::Atlas::from_json(&text, &grid, RADIUS, params).unwrap();
     assert_eq!(loaded.charts.len(), atlas.charts.len());
     use conav::transform::Transformation;
     for (a, b) in atlas.charts.iter().zip(&loaded.charts) {
@@ -221,7 +232,7 @@ fn a_saved_atlas_loads_bit_for_bit_and_checks_its_grid() {
         &text, &other, RADIUS, &params,
     ));
     assert!(err.contains("saved for another map"), "{err}");
-    let err = error(conav::atlas::Atlas::from_json(&text, &grid, 0.25, &params));
+    let err = error(conav::atlas::Atlas::from_json(&text, &grid, 0.25, params));
     assert!(err.contains("robot radius 0.2"), "{err}");
     let map_text = atlas.charts[0].map.to_json().unwrap();
     let err = error(conav::atlas::Atlas::from_json(

@@ -2,7 +2,7 @@
 //! same laws, integrator and checks as a one-map [`super::Mission`].
 //!
 //! ```text
-//! Scene (grid map, atlas = "auto") ──wants_atlas──▶ Atlas::build (charts) ──▶ per robot:
+//! Scene (atlas = "auto") ──plan_atlas (grid, or region rasterised; > 1 piece)──▶ Atlas::build ──▶ per robot:
 //!     Atlas::route (charts, local goals g_i in the overlaps, switching balls B_i)
 //!     ──▶ per stage i: φ_i∘T_i on chart i towards g_i (the scene's function; Koditschek–Rimon's
 //!         k raised per chart until its critical-point check passes) ──▶ sim::Simulator, stopped
@@ -23,14 +23,14 @@ use super::outcome::{RobotRun, RunSummary};
 use super::params::{MissionParams, exponent_from_spec};
 use super::plan::controller;
 use crate::C64;
-use crate::atlas::{Atlas, AtlasError, AtlasParams, DecomposeParams, Route, decompose};
+use crate::atlas::{Atlas, AtlasError, AtlasParams, Route, decompose};
 use crate::conformal::{ConformalMap, NodeCount};
 use crate::control::Pose;
 use crate::navigation::{
     CriticalPointParams, CriticalPointReport, FunctionKind, PulledBack, check_critical_points,
     choose_exponent,
 };
-use crate::occupancy::{DistanceField, remove_specks};
+use crate::occupancy::{DistanceField, OccupancyGrid, rasterize, remove_specks};
 use crate::scene::{AtlasChoice, RobotSpec, Scene};
 use crate::sim::{Flow, Progress, RunRecord, Sample, SimParams, Simulator, Start, StopReason};
 use crate::transform::Transformation;
@@ -40,12 +40,30 @@ use rayon::prelude::*;
 /// first (only those above the scene's k).
 pub const EXPONENT_CANDIDATES: [u32; 8] = [2, 3, 4, 6, 8, 12, 16, 24];
 
+/// What a scene's atlas is built from: a grid (the scene's map, or its workspace rasterised),
+/// the robot radius the charts keep from its blocked cells, and the options.
+#[derive(Clone, Debug)]
+pub struct AtlasPlan {
+    pub grid: OccupancyGrid,
+    pub robot_radius: f64,
+    pub params: AtlasParams,
+    /// Pieces of the decomposition (more than one, or there would be no plan).
+    pub pieces: usize,
+}
+
+/// Cells across the longer side of a workspace given by curves (formula shapes, polygons,
+/// SVG) when it is rasterised to be decomposed: a door a fiftieth of the workspace wide is
+/// eight cells.
+pub const RASTER_CELLS: f64 = 400.0;
+
 /// The atlas options a scene sets: its grid tracing options (`smoothing`, `min_speck_cells`,
 /// `open_border`) and its map settings (`tolerance`, `nodes`) for every chart.
 pub fn atlas_params(scene: &Scene) -> AtlasParams {
     let mut params = AtlasParams::default();
-    if let Some(grid) = &scene.grid {
-        params.charts.grid = grid.params;
+    match &scene.grid {
+        Some(grid) => params.charts.grid = grid.params,
+        // A rasterised workspace has no noise: every blocked blob is an obstacle.
+        None => params.charts.grid.free_space.min_speck_cells = 0,
     }
     if let Some(tolerance) = scene.tolerance {
         params.charts.koebe.tolerance = tolerance;
@@ -56,29 +74,44 @@ pub fn atlas_params(scene: &Scene) -> AtlasParams {
     params
 }
 
-/// Whether `scene` needs an atlas: a grid map with `atlas = "auto"` whose free space the
-/// decomposition cuts into more than one piece (a workspace one chart serves stays one chart,
-/// and is mapped exactly as without atlases).
-pub fn wants_atlas(scene: &Scene, decompose_params: &DecomposeParams) -> bool {
-    let Some(grid) = &scene.grid else {
-        return false;
-    };
+/// The atlas `scene` needs, if any: with `atlas = "auto"` (the default for grid maps), a
+/// workspace that the decomposition cuts into more than one piece — a grid map as read, a
+/// workspace given by curves rasterised at [`RASTER_CELLS`] across (its region is already the
+/// robot centre's free space, so the charts keep one cell from the raster's blocked cells). `None`: one chart serves it, and it is mapped
+/// exactly as without atlases.
+pub fn plan_atlas(scene: &Scene) -> Option<AtlasPlan> {
     if scene.atlas == AtlasChoice::Off {
-        return false;
+        return None;
     }
-    let mut cleaned = grid.grid.clone();
-    remove_specks(&mut cleaned, grid.params.free_space.min_speck_cells);
+    let params = atlas_params(scene);
+    let (grid, robot_radius) = match &scene.grid {
+        Some(grid) => (grid.grid.clone(), scene.robot_radius.unwrap_or(0.0)),
+        None => {
+            let bb = scene.region.bounding_box();
+            let side = (bb.max.re - bb.min.re).max(bb.max.im - bb.min.im);
+            let resolution = side / RASTER_CELLS;
+            // The charts keep a cell from the raster's blocked cells (which cover every
+            // obstacle): a positive clearance for the traced boundaries.
+            (rasterize(&scene.region, resolution), resolution)
+        }
+    };
+    let mut cleaned = grid.clone();
+    remove_specks(&mut cleaned, params.charts.grid.free_space.min_speck_cells);
     let field = DistanceField::compute(&cleaned);
-    decompose(&field, scene.robot_radius.unwrap_or(0.0), decompose_params)
-        .is_ok_and(|d| d.pieces.len() > 1)
+    let pieces = decompose(&field, robot_radius, &params.decompose)
+        .map(|d| d.pieces.len())
+        .unwrap_or(1);
+    (pieces > 1).then_some(AtlasPlan {
+        grid,
+        robot_radius,
+        params,
+        pieces,
+    })
 }
 
-/// Builds the atlas of a grid scene (see [`wants_atlas`]).
-pub fn build_atlas(scene: &Scene, params: &AtlasParams) -> Result<Atlas, AtlasError> {
-    let grid = scene.grid.as_ref().ok_or(AtlasError::Geometry(
-        "an atlas needs a scene on a grid map (workspace.occupancy_map)".to_string(),
-    ))?;
-    Atlas::build(&grid.grid, scene.robot_radius.unwrap_or(0.0), params)
+/// Builds the atlas of a plan.
+pub fn build_atlas(plan: &AtlasPlan) -> Result<Atlas, AtlasError> {
+    Atlas::build(&plan.grid, plan.robot_radius, &plan.params)
 }
 
 /// The navigation function of one stage: chart, local goal, φ∘T and its check.

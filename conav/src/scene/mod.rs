@@ -25,8 +25,9 @@
 //! # min_speck_cells = 4         # grid maps: blocked blobs of fewer cells are noise (0: keep all)
 //! # open_border = "unknown"     # grid maps whose free space runs off the image (SLAM maps):
 //! #                             # beyond the edge is unknown, so blocked (default), or "refuse"
-//! # atlas = "auto"              # grid maps: rooms behind doors and long corridors get charts
-//! #                             # of their own (default); "off": one conformal map
+//! atlas = "auto"        # rooms behind doors and long corridors get conformal charts of their
+//!                       # own (default for grid maps; a workspace of curves is rasterised to
+//!                       # find them, only when asked); "off": one map (default for curves)
 //! center = [0.0, 0.0]   # optional map centre z_c (default: Region::default_center)
 //! tolerance = 1e-13     # optional stopping tolerance of the map iteration
 //! nodes = 512           # optional expert override: nodes per boundary, power of two, 16..=4096

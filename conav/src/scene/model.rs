@@ -54,7 +54,7 @@ pub struct Scene {
     /// For scenes on a grid map: the map as read, with the tracing options the scene sets —
     /// what an atlas of charts is built from ([`crate::mission::atlas`]).
     pub grid: Option<Arc<SceneGrid>>,
-    /// Whether a grid map may be covered by several charts (`workspace.atlas`).
+    /// Whether the workspace may be covered by several charts (`workspace.atlas`).
     pub atlas: AtlasChoice,
     /// The robot radius r (`workspace.robot_radius`): `region` is then the free space of the
     /// robot's centre — every obstacle grown by r, the outer boundary shrunk by r.
@@ -86,13 +86,13 @@ pub struct SceneGrid {
 }
 
 /// `workspace.atlas`: one conformal chart or as many as the free space needs.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum AtlasChoice {
-    /// A grid map whose free space has narrow places (doors, corridor necks) or long channels
-    /// is covered by several overlapping charts; one that does not stays one chart (default).
-    #[default]
+    /// A workspace whose free space has narrow places (doors, corridor necks) or long channels
+    /// is covered by several overlapping charts; one that does not stays one chart (the
+    /// default for grid maps; workspaces of curves are decomposed only when asked).
     Auto,
-    /// Always one chart (`atlas = "off"`): the free space around the goal and the starts.
+    /// Always one chart (`atlas = "off"`; the default for workspaces of curves).
     Off,
 }
 
@@ -276,17 +276,12 @@ impl Scene {
         let (region, occupancy, grid) =
             match (&file.workspace.boundary, &file.workspace.occupancy_map) {
                 (Some(boundary), None) => {
-                    for (key, given) in [
-                        ("open_border", file.workspace.open_border.is_some()),
-                        ("atlas", file.workspace.atlas.is_some()),
-                    ] {
-                        if given {
-                            return Err(SceneProblem::Conflict {
-                                message: format!(
-                                    "workspace.{key} is for grid maps (workspace.occupancy_map)"
-                                ),
-                            });
-                        }
+                    if file.workspace.open_border.is_some() {
+                        return Err(SceneProblem::Conflict {
+                            message: "workspace.open_border is for grid maps \
+                                      (workspace.occupancy_map); a boundary shape is closed"
+                                .to_string(),
+                        });
                     }
                     let outer = shape(boundary, "workspace.boundary")?;
                     let obstacles = file
@@ -386,9 +381,11 @@ impl Scene {
                 )?,
             },
         };
-        let atlas = match workspace.atlas {
-            None | Some(AtlasName::Auto) => AtlasChoice::Auto,
-            Some(AtlasName::Off) => AtlasChoice::Off,
+        // Grid maps are decomposed by default; workspaces of curves (formula shapes, polygons,
+        // SVG) when asked: the decomposition sees them only through a raster.
+        let atlas = match (workspace.atlas, &grid) {
+            (Some(AtlasName::Auto), _) | (None, Some(_)) => AtlasChoice::Auto,
+            (Some(AtlasName::Off), _) | (None, None) => AtlasChoice::Off,
         };
         Ok(Self {
             region,

@@ -37,7 +37,7 @@ pub(crate) struct WorkspaceTable {
     pub min_speck_cells: Option<i64>,
     /// What the image border means where the free space reaches it (grid maps).
     pub open_border: Option<OpenBorderName>,
-    /// Whether a grid map may be covered by several conformal charts (grid maps).
+    /// Whether the workspace may be covered by several conformal charts.
     pub atlas: Option<AtlasName>,
     pub center: Option<[f64; 2]>,
     pub tolerance: Option<f64>,
