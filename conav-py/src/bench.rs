@@ -2,9 +2,10 @@
 //! calls, timed inside Rust, so both numbers of the benchmark table come from one process on
 //! the same points.
 
-use crate::control::Kinematic;
+use crate::control::{Controller, Kinematic};
 use crate::map::Map;
 use crate::points;
+use conav::control::{Pose, RobotState};
 use conav::transform::MapValue;
 use num_complex::Complex64 as C64;
 use pyo3::prelude::*;
@@ -52,4 +53,57 @@ pub fn rust_eval_seconds(
 #[pyo3(name = "_rust_command_seconds")]
 pub fn rust_command_seconds(controller: &Bound<'_, Kinematic>, x: C64, n: usize) -> f64 {
     controller.get().rust_seconds(x, n)
+}
+
+/// _rust_controller_seconds(controller, state, velocity, n) -> float
+///
+/// Seconds per Rust call of `conav::control::Controller::command` on one state, over `n` calls
+/// with the controller's dt: `state` a complex position (point robots, `velocity` complex) or
+/// a pose (x, y, theta) (unicycle, `velocity` the forward speed).
+#[pyfunction]
+#[pyo3(name = "_rust_controller_seconds")]
+pub fn rust_controller_seconds(
+    controller: &Bound<'_, Controller>,
+    state: &Bound<'_, PyAny>,
+    velocity: &Bound<'_, PyAny>,
+    n: usize,
+) -> PyResult<f64> {
+    let c = controller.get();
+    let state = if c.takes_pose() {
+        let (x, y, heading): (f64, f64, f64) = state.extract()?;
+        RobotState::Pose {
+            pose: Pose {
+                position: C64::new(x, y),
+                heading,
+            },
+            speed: velocity.extract()?,
+        }
+    } else {
+        RobotState::Point {
+            position: state.extract()?,
+            velocity: velocity.extract()?,
+        }
+    };
+    Ok(c.rust_seconds(state, c.period(), n))
+}
+
+/// _convert_seconds(z, repeats) -> list[float]
+///
+/// Seconds of each of `repeats` round trips of the points `z` through the binding's conversions
+/// alone: reading them into Rust memory and handing two answers of their form back to numpy
+/// (what `map.eval` adds to the library's evaluation, without evaluating).
+#[pyfunction]
+#[pyo3(name = "_convert_seconds")]
+pub fn convert_seconds(z: &Bound<'_, PyAny>, repeats: usize) -> PyResult<Vec<f64>> {
+    let py = z.py();
+    (0..repeats)
+        .map(|_| {
+            let start = std::time::Instant::now();
+            let pts = points::read(z, "z")?;
+            let a = points::complex_out(py, &pts.form, pts.zs.clone())?;
+            let b = points::complex_out(py, &pts.form, pts.zs)?;
+            std::hint::black_box((a, b));
+            Ok(start.elapsed().as_secs_f64())
+        })
+        .collect()
 }

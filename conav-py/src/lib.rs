@@ -7,9 +7,12 @@
 //! * [`scene`] — `Scene`: files, TOML text, in-memory occupancy grids.
 //! * [`map`] — `Map`: build/load/save, batch T, T′, T⁻¹ and point location.
 //! * [`report`] — `map.report` / `map.timing()` as the dicts of `conav map --json`.
-//! * [`navigation`] — `Navigation` (φ∘T) and `SphereNavigation` (φ with its Hessian).
-//! * [`control`] — `Kinematic` and `Dynamic` controllers: `command(state)`.
-//! * [`simulate`] — `simulate(scene)`: runs as numpy arrays and the summary.
+//! * [`navigation`] — `Navigation` (φ∘T with its Hessian) and `SphereNavigation` (φ), for the
+//!   Koditschek–Rimon and the harmonic navigation functions.
+//! * [`control`] — `Kinematic`, `Dynamic` and `Unicycle` laws (`command` on arrays of states)
+//!   and the real-time `Controller` (one state → one command, limits applied).
+//! * [`simulate`] — `simulate(scene)`: runs as numpy arrays (with θ, v, ω for unicycles) and
+//!   the summary.
 //! * [`bench`] — private timing helpers for `conav-py/bench` (the Rust side of each number).
 
 pub mod bench;
@@ -33,11 +36,15 @@ fn _conav(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<navigation::SphereNavigation>()?;
     m.add_class::<control::Kinematic>()?;
     m.add_class::<control::Dynamic>()?;
+    m.add_class::<control::Unicycle>()?;
+    m.add_class::<control::Controller>()?;
     m.add_class::<simulate::Run>()?;
     m.add_class::<simulate::Simulation>()?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(bench::rust_eval_seconds, m)?)?;
     m.add_function(wrap_pyfunction!(bench::rust_command_seconds, m)?)?;
+    m.add_function(wrap_pyfunction!(bench::rust_controller_seconds, m)?)?;
+    m.add_function(wrap_pyfunction!(bench::convert_seconds, m)?)?;
     m.add("INSIDE", map::INSIDE)?;
     m.add("ON_BOUNDARY", map::ON_BOUNDARY)?;
     m.add("OUTSIDE", map::OUTSIDE)?;

@@ -268,18 +268,21 @@ impl Map {
         ))
     }
 
-    /// map.navigation(goal=None, k=None) -> Navigation
+    /// map.navigation(goal=None, k=None, *, function=None) -> Navigation
     ///
-    /// The Koditschek–Rimon navigation function pulled back through this map, for the
-    /// workspace goal `goal` (default: the scene's goal) and exponent k (default: the scene's,
-    /// else 6). One evaluation of T; the map is shared, not copied.
-    #[pyo3(signature = (goal = None, k = None))]
+    /// A navigation function pulled back through this map, for the workspace goal `goal`
+    /// (default: the scene's goal): `function` "koditschek-rimon" (exponent k, default the
+    /// scene's, else 6) or "harmonic" (no k); default the scene's `[navigation] function`,
+    /// else Koditschek–Rimon. One evaluation of T (and one Green's-function solve for the
+    /// harmonic function); the map is shared, not copied.
+    #[pyo3(signature = (goal = None, k = None, *, function = None))]
     fn navigation(
         slf: &Bound<'_, Self>,
         goal: Option<C64>,
         k: Option<u32>,
+        function: Option<&str>,
     ) -> PyResult<crate::navigation::Navigation> {
-        crate::navigation::Navigation::create(slf, goal, k)
+        crate::navigation::Navigation::create(slf, goal, k, function)
     }
 
     fn __repr__(&self) -> String {

@@ -1,5 +1,7 @@
-//! `conav.Navigation` (φ∘T on the workspace) and `conav.SphereNavigation` (φ on the sphere
-//! world, with its Hessian), evaluated on arrays of points.
+//! `conav.Navigation` (φ̃ = φ∘T on the workspace, with its Hessian from T″) and
+//! `conav.SphereNavigation` (φ on the sphere world), for either navigation function — the
+//! Koditschek–Rimon one (exponent k) or the harmonic one (no parameter; its harmonic measures
+//! are reported) — evaluated on arrays of points.
 //!
 //! The library's `PulledBack<'a, ConformalMap>` borrows its map; Python objects must own what
 //! they use, so [`Pulled`] keeps the map alive in an `Arc` next to a `PulledBack` borrowing
@@ -10,7 +12,11 @@ use crate::map::Map;
 use crate::points::{self, NAN, OnError, Points};
 use conav::C64;
 use conav::conformal::ConformalMap;
-use conav::navigation::{NavigationFunction, PulledBack, SphereFunction};
+use conav::control::SteeringField;
+use conav::navigation::{FunctionKind, PulledBack, SphereFunction};
+use conav::transform::Transformation;
+use numpy::PyArray1;
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use std::sync::Arc;
 
@@ -25,13 +31,14 @@ impl Pulled {
     pub fn new(
         map: Arc<ConformalMap>,
         goal: C64,
+        kind: FunctionKind,
         k: u32,
     ) -> Result<Pulled, conav::navigation::NavigationError> {
         // SAFETY: the reference points into the `Arc`'s allocation, which never moves and
         // lives as long as `_map`, i.e. as long as `nav`; `nav` never hands out the
         // reference beyond `self` (only `nav()` borrows of `&self` leave this type).
         let map_ref: &'static ConformalMap = unsafe { &*Arc::as_ptr(&map) };
-        let nav = PulledBack::new(map_ref, goal, k)?;
+        let nav = PulledBack::with_function(map_ref, goal, kind, k)?;
         Ok(Pulled { nav, _map: map })
     }
 
@@ -39,14 +46,45 @@ impl Pulled {
     pub fn nav<'s>(&'s self) -> &'s PulledBack<'s, ConformalMap> {
         &self.nav
     }
+
+    /// The navigation function with the lifetime of the `Pulled` erased, for control laws that
+    /// keep a reference to it next to the `Arc<Pulled>` owning it.
+    ///
+    /// # Safety
+    /// The caller must keep an `Arc` of this `Pulled` alive for as long as the reference (or
+    /// anything holding it) lives, and drop the holder before that `Arc`.
+    pub unsafe fn nav_static(self: &Arc<Self>) -> &'static PulledBack<'static, ConformalMap> {
+        // SAFETY: the `Arc`'s allocation never moves; the caller keeps it alive (see above).
+        unsafe { &*(&self.nav as *const PulledBack<'static, ConformalMap>) }
+    }
 }
 
-/// The Koditschek–Rimon navigation function pulled back to the workspace, φ̃ = φ∘T, for one
-/// goal x_d and exponent k: φ̃(x_d) = 0, φ̃ = 1 on every boundary, no other minimum.
+/// The kind named `name` ("koditschek-rimon" or "harmonic"), for Python arguments.
+pub fn function_kind(name: &str) -> PyResult<FunctionKind> {
+    FunctionKind::from_name(name).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "function must be \"koditschek-rimon\" or \"harmonic\", got {name:?}"
+        ))
+    })
+}
+
+/// The harmonic measures of `f`'s obstacles seen from its goal as a float64 array (None for
+/// the Koditschek–Rimon function).
+fn measures<'py>(py: Python<'py>, f: &SphereFunction) -> Option<Bound<'py, PyAny>> {
+    f.harmonic()
+        .map(|h| PyArray1::from_vec(py, h.harmonic_measures()).into_any())
+}
+
+/// A navigation function pulled back to the workspace, φ̃ = φ∘T, for one goal x_d:
+/// φ̃(x_d) = 0, φ̃ = 1 on every boundary, no other minimum. φ is the Koditschek–Rimon function
+/// γ/(γᵏ + β)^{1/k} (`function="koditschek-rimon"`, exponent k) or the harmonic one
+/// φ_H = exp(−2g), g the Green's function with its pole at T(x_d) (`function="harmonic"`, no
+/// parameter, exactly M saddles).
 ///
-/// Create with `map.navigation(goal, k)` or `Navigation(map, goal, k)`. `value(z)`,
-/// `gradient(z)` and `eval(z)` take points as `Map.eval` does; the Hessian lives on the sphere
-/// world (`nav.sphere.hessian(w)`) since φ̃'s needs T″, which the library does not compute.
+/// Create with `map.navigation(goal, k, function=…)` or `Navigation(map, goal, k, function=…)`
+/// (defaults: the scene's [navigation] table). `value(z)`, `gradient(z)`, `eval(z)` and
+/// `hessian(z)` (from T″) take points as `Map.eval` does; `nav.sphere` is φ on the sphere
+/// world; `harmonic_measures` the harmonic function's a_k.
 #[pyclass(frozen, module = "conav", name = "Navigation")]
 pub struct Navigation {
     pub pulled: Arc<Pulled>,
@@ -54,22 +92,40 @@ pub struct Navigation {
 }
 
 impl Navigation {
-    pub fn create(map: &Bound<'_, Map>, goal: Option<C64>, k: Option<u32>) -> PyResult<Navigation> {
+    pub fn create(
+        map: &Bound<'_, Map>,
+        goal: Option<C64>,
+        k: Option<u32>,
+        function: Option<&str>,
+    ) -> PyResult<Navigation> {
         let m = map.get();
         let scene = &m.scene.get().inner;
         let goal = goal.or(scene.navigation.map(|n| n.goal)).ok_or_else(|| {
             NavigationError::new_err("no goal: pass goal=… (the scene has no [navigation] table)")
         })?;
-        let k = match k {
-            Some(k) => k,
-            None => match scene.navigation {
+        let kind = match function {
+            Some(name) => function_kind(name)?,
+            None => scene.navigation.map(|n| n.function).unwrap_or_default(),
+        };
+        if kind == FunctionKind::Harmonic && k.is_some() {
+            return Err(PyValueError::new_err(
+                "k is the Koditschek–Rimon exponent: the harmonic navigation function has no parameter",
+            ));
+        }
+        let k = match (k, kind) {
+            (Some(k), _) => k,
+            (None, FunctionKind::Harmonic) => conav::navigation::DEFAULT_EXPONENT,
+            (None, FunctionKind::KoditschekRimon) => match scene.navigation {
                 Some(n) => conav::mission::exponent_from_spec(n.k)
                     .map_err(|e| raise::<NavigationError>(&e))?,
                 None => conav::navigation::DEFAULT_EXPONENT,
             },
         };
-        let pulled =
-            Pulled::new(m.inner.clone(), goal, k).map_err(|e| raise::<NavigationError>(&e))?;
+        let map_arc = m.inner.clone();
+        let pulled = map
+            .py()
+            .detach(|| Pulled::new(map_arc, goal, kind, k))
+            .map_err(|e| raise::<NavigationError>(&e))?;
         Ok(Navigation {
             pulled: Arc::new(pulled),
             map: map.clone().unbind(),
@@ -114,11 +170,17 @@ impl Navigation {
 
 #[pymethods]
 impl Navigation {
-    /// Navigation(map, goal=None, k=None): the same as `map.navigation(goal, k)`.
+    /// Navigation(map, goal=None, k=None, *, function=None): the same as
+    /// `map.navigation(goal, k, function=function)`.
     #[new]
-    #[pyo3(signature = (map, goal = None, k = None))]
-    fn py_new(map: &Bound<'_, Map>, goal: Option<C64>, k: Option<u32>) -> PyResult<Navigation> {
-        Navigation::create(map, goal, k)
+    #[pyo3(signature = (map, goal = None, k = None, *, function = None))]
+    fn py_new(
+        map: &Bound<'_, Map>,
+        goal: Option<C64>,
+        k: Option<u32>,
+        function: Option<&str>,
+    ) -> PyResult<Navigation> {
+        Navigation::create(map, goal, k, function)
     }
 
     /// The workspace goal x_d (complex).
@@ -127,10 +189,24 @@ impl Navigation {
         self.pulled.nav().goal()
     }
 
-    /// The exponent k (a `Navigation` is always Koditschek–Rimon).
+    /// The Koditschek–Rimon exponent k (None for the harmonic function).
     #[getter]
-    fn k(&self) -> u32 {
-        self.pulled.nav().sphere_function().exponent().unwrap_or(0)
+    fn k(&self) -> Option<u32> {
+        self.pulled.nav().sphere_function().exponent()
+    }
+
+    /// "koditschek-rimon" or "harmonic".
+    #[getter]
+    fn function(&self) -> &'static str {
+        self.pulled.nav().sphere_function().kind().name()
+    }
+
+    /// The harmonic function's a_k: the harmonic measure of each obstacle seen from the goal
+    /// (the probability that Brownian motion from the goal first hits obstacle k), a float64
+    /// array of length M; the outer boundary has 1 − their sum. None for Koditschek–Rimon.
+    #[getter]
+    fn harmonic_measures<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyAny>> {
+        measures(py, self.pulled.nav().sphere_function())
     }
 
     /// T(x_d), the goal's image in the sphere world (complex).
@@ -151,14 +227,12 @@ impl Navigation {
         self.map.clone_ref(py)
     }
 
-    /// φ on the sphere world for the goal image T(x_d), with value, gradient and Hessian.
+    /// φ on the sphere world for the goal image T(x_d), with value, gradient and Hessian (a
+    /// copy of the function in use, Koditschek–Rimon or harmonic).
     #[getter]
-    fn sphere(&self) -> PyResult<SphereNavigation> {
-        match self.pulled.nav().sphere_function() {
-            SphereFunction::KoditschekRimon(nav) => Ok(SphereNavigation { nav: nav.clone() }),
-            SphereFunction::Harmonic(_) => Err(pyo3::exceptions::PyNotImplementedError::new_err(
-                "the harmonic navigation function has no Python sphere-world object yet",
-            )),
+    fn sphere(&self) -> SphereNavigation {
+        SphereNavigation {
+            nav: self.pulled.nav().sphere_function().clone(),
         }
     }
 
@@ -205,27 +279,90 @@ impl Navigation {
         ))
     }
 
+    /// nav.hessian(z, *, errors="raise") -> float array of shape points' shape + (2, 2):
+    /// the Hessian [[φ̃_xx, φ̃_xy], [φ̃_xy, φ̃_yy]] of φ̃ = φ∘T from T, T′ and T″ (what the
+    /// unicycle law steers with). Errors as `value`.
+    #[pyo3(signature = (z, *, errors = "raise"))]
+    fn hessian<'py>(
+        &self,
+        py: Python<'py>,
+        z: &Bound<'py, PyAny>,
+        errors: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let on_error = OnError::parse(errors)?;
+        let pts = points::read(z, "z")?;
+        let pulled = self.pulled.clone();
+        let zs = &pts.zs;
+        let (flat, first) = py.detach(|| {
+            let nav = pulled.nav();
+            // Build T″'s evaluator before the loop (it is built once per map, in parallel).
+            nav.map().prepare_second_derivative();
+            let mut first = None;
+            let mut flat = Vec::with_capacity(4 * zs.len());
+            for (k, &z) in zs.iter().enumerate() {
+                match nav.steering(z) {
+                    Ok(j) => flat.extend_from_slice(&[
+                        j.hessian.xx,
+                        j.hessian.xy,
+                        j.hessian.xy,
+                        j.hessian.yy,
+                    ]),
+                    Err(e) => {
+                        first.get_or_insert((k, e));
+                        flat.extend_from_slice(&[f64::NAN; 4]);
+                    }
+                }
+            }
+            (flat, first)
+        });
+        if let (OnError::Raise, Some((k, e))) = (on_error, first) {
+            return Err(EvalError::new_err(format!("{}: {e}", pts.describe("z", k))));
+        }
+        points::block_out(py, &pts.form, flat, &[2, 2])
+    }
+
     fn __repr__(&self) -> String {
         let g = self.pulled.nav().goal();
-        format!("Navigation(goal=({}, {}), k={})", g.re, g.im, self.k())
+        match self.k() {
+            Some(k) => format!("Navigation(goal=({}, {}), k={k})", g.re, g.im),
+            None => format!(
+                "Navigation(goal=({}, {}), function=\"harmonic\")",
+                g.re, g.im
+            ),
+        }
     }
 }
 
-/// The Koditschek–Rimon navigation function φ = γ/(γᵏ + β)^{1/k} on a sphere world (the unit
-/// disk minus M disks), for a goal q_d in its free space. φ = 1 on and beyond every boundary.
+/// A navigation function on a sphere world (the unit disk minus M disks) for a goal q_d in its
+/// free space: the Koditschek–Rimon φ = γ/(γᵏ + β)^{1/k} or the harmonic φ_H = exp(−2g).
+/// φ = 1 on and beyond every boundary.
 #[pyclass(frozen, module = "conav", name = "SphereNavigation")]
 pub struct SphereNavigation {
-    nav: NavigationFunction,
+    nav: SphereFunction,
 }
 
 #[pymethods]
 impl SphereNavigation {
-    /// SphereNavigation(circles, goal, k=6): `circles` an (M, 3) array of (x, y, radius) rows
-    /// (as `map.circles`), `goal` a point of the free space. Raises `conav.NavigationError`
-    /// for overlapping disks, a goal outside the free space or k outside 1..=MAX.
+    /// SphereNavigation(circles, goal, k=None, *, function="koditschek-rimon"): `circles` an
+    /// (M, 3) array of (x, y, radius) rows (as `map.circles`), `goal` a point of the free
+    /// space, k the Koditschek–Rimon exponent (default 6; the harmonic function takes none).
+    /// Raises `conav.NavigationError` for overlapping disks, a goal outside the free space, k
+    /// outside 1..=MAX_EXPONENT or a Green's function that does not converge.
     #[new]
-    #[pyo3(signature = (circles, goal, k = 6))]
-    fn py_new(circles: Vec<[f64; 3]>, goal: C64, k: u32) -> PyResult<SphereNavigation> {
+    #[pyo3(signature = (circles, goal, k = None, *, function = "koditschek-rimon"))]
+    fn py_new(
+        py: Python<'_>,
+        circles: Vec<[f64; 3]>,
+        goal: C64,
+        k: Option<u32>,
+        function: &str,
+    ) -> PyResult<SphereNavigation> {
+        let kind = function_kind(function)?;
+        if kind == FunctionKind::Harmonic && k.is_some() {
+            return Err(PyValueError::new_err(
+                "k is the Koditschek–Rimon exponent: the harmonic navigation function has no parameter",
+            ));
+        }
         let world = conav::transform::SphereWorld {
             obstacles: circles
                 .iter()
@@ -235,8 +372,10 @@ impl SphereNavigation {
                 })
                 .collect(),
         };
-        let nav =
-            NavigationFunction::new(&world, goal, k).map_err(|e| raise::<NavigationError>(&e))?;
+        let k = k.unwrap_or(conav::navigation::DEFAULT_EXPONENT);
+        let nav = py
+            .detach(|| SphereFunction::new(kind, &world, goal, k))
+            .map_err(|e| raise::<NavigationError>(&e))?;
         Ok(SphereNavigation { nav })
     }
 
@@ -246,18 +385,49 @@ impl SphereNavigation {
         self.nav.goal()
     }
 
-    /// The exponent k.
+    /// The Koditschek–Rimon exponent k (None for the harmonic function).
     #[getter]
-    fn k(&self) -> u32 {
+    fn k(&self) -> Option<u32> {
         self.nav.exponent()
     }
 
-    /// sph.value(w) -> φ(w), floats of the points' shape (any finite point; 1 outside).
+    /// "koditschek-rimon" or "harmonic".
+    #[getter]
+    fn function(&self) -> &'static str {
+        self.nav.kind().name()
+    }
+
+    /// The Hessian of φ at the goal is this number times the identity.
+    #[getter]
+    fn goal_curvature(&self) -> f64 {
+        self.nav.goal_curvature()
+    }
+
+    /// The harmonic function's a_k (the harmonic measure of each obstacle seen from the goal),
+    /// float64 of length M; the outer boundary has 1 − their sum. None for Koditschek–Rimon.
+    #[getter]
+    fn harmonic_measures<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyAny>> {
+        measures(py, &self.nav)
+    }
+
+    /// The harmonic function's Dirichlet residual max |g| on the boundaries (its accuracy
+    /// certificate) and N, the Fourier modes per circle: (residual, terms). None for
+    /// Koditschek–Rimon.
+    #[getter]
+    fn green_residual(&self) -> Option<(f64, usize)> {
+        self.nav.harmonic().map(|h| (h.residual(), h.terms()))
+    }
+
+    /// sph.value(w) -> φ(w), floats of the points' shape (any point; 1 outside, NaN for NaN).
     fn value<'py>(&self, py: Python<'py>, w: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let pts = points::read(w, "w")?;
         let nav = &self.nav;
         let ws = &pts.zs;
-        let phi: Vec<f64> = py.detach(|| ws.iter().map(|&w| nav.value(w)).collect());
+        let phi: Vec<f64> = py.detach(|| {
+            ws.iter()
+                .map(|&w| if finite(w) { nav.value(w) } else { f64::NAN })
+                .collect()
+        });
         points::real_out(py, &pts.form, phi)
     }
 
@@ -266,7 +436,11 @@ impl SphereNavigation {
         let pts = points::read(w, "w")?;
         let nav = &self.nav;
         let ws = &pts.zs;
-        let grad: Vec<C64> = py.detach(|| ws.iter().map(|&w| nav.eval(w).grad).collect());
+        let grad: Vec<C64> = py.detach(|| {
+            ws.iter()
+                .map(|&w| if finite(w) { nav.eval(w).grad } else { NAN })
+                .collect()
+        });
         points::complex_out(py, &pts.form, grad)
     }
 
@@ -279,6 +453,9 @@ impl SphereNavigation {
         let flat: Vec<f64> = py.detach(|| {
             ws.iter()
                 .flat_map(|&w| {
+                    if !finite(w) {
+                        return [f64::NAN; 4];
+                    }
                     let h = nav.jet(w).hessian;
                     [h.xx, h.xy, h.xy, h.yy]
                 })
@@ -289,12 +466,22 @@ impl SphereNavigation {
 
     fn __repr__(&self) -> String {
         let g = self.nav.goal();
-        format!(
-            "SphereNavigation(obstacles={}, goal=({}, {}), k={})",
-            self.nav.obstacle_count(),
-            g.re,
-            g.im,
-            self.nav.exponent()
-        )
+        let m = self.nav.obstacle_count();
+        match self.nav.exponent() {
+            Some(k) => format!(
+                "SphereNavigation(obstacles={m}, goal=({}, {}), k={k})",
+                g.re, g.im
+            ),
+            None => format!(
+                "SphereNavigation(obstacles={m}, goal=({}, {}), function=\"harmonic\")",
+                g.re, g.im
+            ),
+        }
     }
+}
+
+/// Both coordinates finite (the sphere-world functions answer NaN for anything else without
+/// evaluating: the exterior policy's nearest-point search needs a real point).
+fn finite(w: C64) -> bool {
+    w.re.is_finite() && w.im.is_finite()
 }

@@ -10,8 +10,10 @@
 //! ```
 //!
 //! Every input is copied into Rust memory before the GIL is released, so another Python thread
-//! writing the array meanwhile cannot race with the evaluation (the copy costs ~1 % of an
-//! evaluation). Bad dtypes raise `TypeError`, bad shapes `ValueError`.
+//! writing the array meanwhile cannot race with the evaluation (one memcpy, also for real
+//! (..., 2) arrays: ~1 % of an evaluation). Answers are handed to numpy without a copy (a real
+//! (..., 2) answer reuses the complex vector's memory). Bad dtypes raise `TypeError`, bad
+//! shapes `ValueError`.
 
 use num_complex::Complex64 as C64;
 use numpy::{
@@ -125,7 +127,7 @@ pub fn read(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Points> {
         // SAFETY: as above (GIL held, copied at once).
         let xy = unsafe { a.as_slice() }.map_err(|e| PyValueError::new_err(e.to_string()))?;
         return Ok(Points {
-            zs: xy.chunks_exact(2).map(|p| C64::new(p[0], p[1])).collect(),
+            zs: pairs_to_complex(xy),
             form: Form::Pairs(shape),
         });
     }
@@ -180,10 +182,29 @@ pub fn complex_out<'py>(
         Form::Pairs(shape) => {
             let mut full = shape.clone();
             full.push(2);
-            let flat: Vec<f64> = values.iter().flat_map(|z| [z.re, z.im]).collect();
-            shaped(PyArray1::from_vec(py, flat), &full)
+            shaped(PyArray1::from_vec(py, complex_to_pairs(values)), &full)
         }
     }
+}
+
+/// (x, y) rows as complex numbers: one copy of the memory (Complex64 is `repr(C)` {re, im},
+/// two f64 with the alignment of f64), where an element-wise conversion was measured at 5 % of
+/// an evaluation of 10⁶ points.
+fn pairs_to_complex(xy: &[f64]) -> Vec<C64> {
+    debug_assert!(xy.len() % 2 == 0);
+    // SAFETY: Complex<f64> is #[repr(C)] with fields re, im: the layout of [f64; 2], with the
+    // same alignment as f64; `xy` holds len/2 such pairs.
+    unsafe { std::slice::from_raw_parts(xy.as_ptr().cast::<C64>(), xy.len() / 2) }.to_vec()
+}
+
+/// Complex numbers as (x, y) rows without copying: the vector's allocation is reused.
+fn complex_to_pairs(values: Vec<C64>) -> Vec<f64> {
+    let mut values = std::mem::ManuallyDrop::new(values);
+    let (ptr, len, cap) = (values.as_mut_ptr(), values.len(), values.capacity());
+    // SAFETY: the allocation was made for `cap` Complex<f64> (16 bytes, align 8 each), which is
+    // exactly the size and alignment of 2·cap f64; its first 2·len f64 are initialised (the
+    // re, im of each value, #[repr(C)]); the original vector is never dropped.
+    unsafe { Vec::from_raw_parts(ptr.cast::<f64>(), 2 * len, 2 * cap) }
 }
 
 /// A flat array given `shape` (no reshape call for a 1-D shape: it costs more than a single
@@ -260,3 +281,137 @@ impl OnError {
 
 /// The complex NaN of failed points with `errors="nan"`.
 pub const NAN: C64 = C64::new(f64::NAN, f64::NAN);
+
+/// Unicycle poses read from Python: (position, heading) pairs in C order, and the shape of the
+/// answers (`None` for a single pose, answered with Python floats).
+pub struct Poses {
+    pub poses: Vec<(C64, f64)>,
+    pub shape: Option<Vec<usize>>,
+}
+
+impl Poses {
+    /// "pose" or "pose[i, j]" for the flat index `k`, for messages.
+    pub fn describe(&self, what: &str, k: usize) -> String {
+        match &self.shape {
+            None => what.to_string(),
+            Some(shape) => Points {
+                zs: Vec::new(),
+                form: Form::Complex(shape.clone()),
+            }
+            .describe(what, k),
+        }
+    }
+}
+
+/// Reads poses: a single pose as a tuple `(x, y, theta)` or `(position, theta)` with a
+/// complex position, a sequence or array of shape (3,), or many as a real array of shape
+/// (..., 3) (x, y, θ in the last axis). `what` names the argument.
+pub fn read_poses(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Poses> {
+    // Fast paths for one pose (a real-time loop's call).
+    if let Ok(t) = obj.cast::<pyo3::types::PyTuple>() {
+        if t.len() == 3
+            && let Ok((x, y, theta)) = t.extract::<(f64, f64, f64)>()
+        {
+            return Ok(Poses {
+                poses: vec![(C64::new(x, y), theta)],
+                shape: None,
+            });
+        }
+        if t.len() == 2 && t.get_item(0)?.is_instance_of::<PyComplex>() {
+            let (z, theta) = t.extract::<(C64, f64)>().map_err(|_| {
+                PyTypeError::new_err(format!(
+                    "{what}: a (position, heading) pose needs a complex position and a real heading"
+                ))
+            })?;
+            return Ok(Poses {
+                poses: vec![(z, theta)],
+                shape: None,
+            });
+        }
+    }
+    let py = obj.py();
+    let array = if obj.is_instance_of::<PyUntypedArray>() {
+        obj.clone()
+    } else {
+        asarray(obj).map_err(|e| {
+            PyTypeError::new_err(format!(
+                "{what} must be a pose (x, y, theta) or a real array of shape (..., 3); numpy could not convert it: {e}"
+            ))
+        })?
+    };
+    let untyped = array.cast::<PyUntypedArray>()?;
+    if !matches!(untyped.dtype().kind(), b'f' | b'i' | b'u') {
+        return Err(PyTypeError::new_err(format!(
+            "{what} must be real numbers (x, y, theta), got an array of dtype {}",
+            untyped.dtype()
+        )));
+    }
+    let shape = match untyped.shape().split_last() {
+        Some((3, rest)) => rest.to_vec(),
+        _ => {
+            return Err(PyValueError::new_err(format!(
+                "{what}: poses must have shape (3,) or (..., 3) (x, y, theta in the last axis), got shape {:?}",
+                untyped.shape()
+            )));
+        }
+    };
+    let a = contiguous(&array, np_dtype::<f64>(py).as_any())?;
+    let a = a.cast::<PyArrayDyn<f64>>()?;
+    // SAFETY: the GIL is held and the slice is copied at once (as in `read`).
+    let flat = unsafe { a.as_slice() }.map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let poses = flat
+        .chunks_exact(3)
+        .map(|p| (C64::new(p[0], p[1]), p[2]))
+        .collect();
+    Ok(Poses {
+        poses,
+        shape: if shape.is_empty() { None } else { Some(shape) },
+    })
+}
+
+/// Real answers per pose: a Python float for a single pose, else a float64 array of the poses'
+/// shape.
+pub fn pose_out<'py>(
+    py: Python<'py>,
+    shape: &Option<Vec<usize>>,
+    values: Vec<f64>,
+) -> PyResult<Bound<'py, PyAny>> {
+    match shape {
+        None => Ok(PyFloat::new(py, values[0]).into_any()),
+        Some(shape) => shaped(PyArray1::from_vec(py, values), shape),
+    }
+}
+
+/// A real argument given once or per pose: a float (every pose) or an array of the poses'
+/// shape; `what` names it. Non-finite values raise `ValueError`.
+pub fn per_pose(obj: &Bound<'_, PyAny>, poses: &Poses, what: &str) -> PyResult<Vec<f64>> {
+    let n = poses.poses.len();
+    let values = if let Ok(x) = obj.extract::<f64>() {
+        vec![x; n]
+    } else {
+        let py = obj.py();
+        let a = contiguous(&asarray(obj)?, np_dtype::<f64>(py).as_any()).map_err(|e| {
+            PyTypeError::new_err(format!("{what} must be a float or an array of floats: {e}"))
+        })?;
+        let a = a.cast::<PyArrayDyn<f64>>()?;
+        let expected = poses.shape.clone().unwrap_or_default();
+        if a.shape() != expected.as_slice() {
+            return Err(PyValueError::new_err(format!(
+                "{what} must be a float or have the poses' shape {expected:?}, got shape {:?}",
+                a.shape()
+            )));
+        }
+        // SAFETY: as in `read`.
+        unsafe { a.as_slice() }
+            .map_err(|e| PyValueError::new_err(e.to_string()))?
+            .to_vec()
+    };
+    if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "{} = {} is not finite",
+            poses.describe(what, k),
+            values[k]
+        )));
+    }
+    Ok(values)
+}

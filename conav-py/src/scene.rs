@@ -69,7 +69,7 @@ impl Scene {
     }
 
     /// Scene.from_occupancy(data, resolution, origin, *, robot_radius=None, goal=None, k=None,
-    /// center=None, robots=(), occupied_thresh=0.65, free_thresh=0.196, smoothing=None,
+    /// function=None, center=None, robots=(), occupied_thresh=0.65, free_thresh=0.196, smoothing=None,
     /// min_speck_cells=None, tolerance=None, nodes=None, t_max=None, goal_tolerance=None,
     /// name="occupancy grid") -> Scene
     ///
@@ -80,12 +80,14 @@ impl Scene {
     /// (0, 0) as (x, y) or (x, y, yaw). Occupied and unknown cells are obstacles; the free
     /// space around `goal`, `center` and every robot start is the workspace, traced at the
     /// robot radius and smoothed. `robots` is a sequence of dicts with the keys of a scene
-    /// file's `[[robots]]` table (`model`, `start`, `gain`, `mass`, `damping`, `speed`);
+    /// file's `[[robots]]` table (`model`, `start`, `gain`, `mass`, `damping`, `speed`, and
+    /// for `model = "unicycle"` `heading`, `max_speed`, `max_turn_rate`, `max_acceleration`,
+    /// `reverse`, `final_heading`);
     /// points may be (x, y) pairs or complex numbers. The other keywords are the scene file's
     /// keys of the same names. Invalid values raise `conav.SceneError` naming the key.
     #[staticmethod]
     #[pyo3(signature = (data, resolution, origin, *, robot_radius = None, goal = None, k = None,
-        center = None, robots = None, occupied_thresh = DEFAULT_OCCUPIED_THRESH,
+        function = None, center = None, robots = None, occupied_thresh = DEFAULT_OCCUPIED_THRESH,
         free_thresh = DEFAULT_FREE_THRESH, smoothing = None, min_speck_cells = None,
         tolerance = None, nodes = None, t_max = None, goal_tolerance = None,
         name = "occupancy grid"))]
@@ -98,6 +100,7 @@ impl Scene {
         robot_radius: Option<f64>,
         goal: Option<&Bound<'_, PyAny>>,
         k: Option<f64>,
+        function: Option<&str>,
         center: Option<&Bound<'_, PyAny>>,
         robots: Option<&Bound<'_, PyAny>>,
         occupied_thresh: f64,
@@ -138,9 +141,10 @@ impl Scene {
             let mut nav = toml::Table::new();
             nav.insert("goal".into(), point_value(goal)?);
             put(&mut nav, "k", k.map(Into::into));
+            put(&mut nav, "function", function.map(Into::into));
             root.insert("navigation".into(), nav.into());
-        } else if k.is_some() {
-            return Err(PyValueError::new_err("k needs a goal"));
+        } else if k.is_some() || function.is_some() {
+            return Err(PyValueError::new_err("k and function need a goal"));
         }
         if let Some(robots) = robots {
             let list = robots
@@ -187,13 +191,22 @@ impl Scene {
         self.inner.navigation.map(|n| n.k)
     }
 
+    /// The navigation function the scene asks for ("koditschek-rimon" or "harmonic", from
+    /// `[navigation] function`), or None without [navigation].
+    #[getter]
+    fn function(&self) -> Option<&'static str> {
+        self.inner.navigation.map(|n| n.function.name())
+    }
+
     /// The robot radius the workspace was grown by, or None (a point robot).
     #[getter]
     fn robot_radius(&self) -> Option<f64> {
         self.inner.robot_radius
     }
 
-    /// The robots as dicts: model, start (complex), gain, mass, damping, speed (or None).
+    /// The robots as dicts: model, start (complex), gain, mass, damping (dynamic), speed (or
+    /// None); unicycles also heading, max_speed, max_turn_rate, max_acceleration, reverse,
+    /// final_heading.
     #[getter]
     fn robots<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
         self.inner
@@ -209,6 +222,14 @@ impl Scene {
                     d.set_item("damping", r.damping)?;
                 }
                 d.set_item("speed", r.speed)?;
+                if let Some(u) = &r.unicycle {
+                    d.set_item("heading", u.heading)?;
+                    d.set_item("max_speed", u.max_speed)?;
+                    d.set_item("max_turn_rate", u.max_turn_rate)?;
+                    d.set_item("max_acceleration", u.max_acceleration)?;
+                    d.set_item("reverse", u.reverse)?;
+                    d.set_item("final_heading", u.final_heading)?;
+                }
                 Ok(d)
             })
             .collect()

@@ -1,5 +1,6 @@
 //! `conav.simulate(scene)`: the scene's robots driven to its goal on one map (the library's
-//! `Mission`), as per-run numpy arrays and the summary of `conav simulate`.
+//! `Mission`), as per-run numpy arrays (θ, v, ω too for unicycles) and the summary of
+//! `conav simulate`.
 
 use crate::errors::{SimulationError, raise};
 use crate::map::Map;
@@ -14,13 +15,15 @@ use pyo3::types::PyDict;
 use serde_json::json;
 
 /// One robot's run: the samples at the start and every accepted step as arrays, and its
-/// summary dict (the fields of a run in `conav simulate --json`).
+/// summary dict (the fields of a run in `conav simulate --json`). A unicycle's run also has
+/// `theta`, `speed` and `omega` (the CSV's theta, v, omega columns); `v` is the velocity
+/// vector ẋ for every model.
 #[pyclass(frozen, module = "conav", name = "Run")]
 pub struct Run {
     /// Index of the robot in the scene.
     #[pyo3(get)]
     index: usize,
-    /// "kinematic" or "dynamic".
+    /// "kinematic", "dynamic" or "unicycle".
     #[pyo3(get)]
     model: &'static str,
     /// Times, shape (N,).
@@ -29,9 +32,19 @@ pub struct Run {
     /// Positions (complex), shape (N,).
     #[pyo3(get)]
     x: Py<PyAny>,
-    /// Velocities ẋ (complex), shape (N,).
+    /// Velocities ẋ (complex), shape (N,) (for a unicycle v e^{iθ}).
     #[pyo3(get)]
     v: Py<PyAny>,
+    /// A unicycle's heading θ (radians, integrated: not wrapped), shape (N,); None for point
+    /// robots.
+    #[pyo3(get)]
+    theta: Option<Py<PyAny>>,
+    /// A unicycle's forward speed v, shape (N,); None for point robots.
+    #[pyo3(get)]
+    speed: Option<Py<PyAny>>,
+    /// A unicycle's turn rate ω, shape (N,); None for point robots.
+    #[pyo3(get)]
+    omega: Option<Py<PyAny>>,
     /// φ̃ at the positions, shape (N,).
     #[pyo3(get)]
     phi: Py<PyAny>,
@@ -39,7 +52,8 @@ pub struct Run {
     #[pyo3(get)]
     lyapunov: Py<PyAny>,
     /// The run's summary: reached_goal, stop, final_distance, min_clearance, clearance per
-    /// boundary, time, steps, evaluations, lyapunov check, verified.
+    /// boundary, time, steps, evaluations, lyapunov check, unicycle (limits against the
+    /// recorded v, ω and the final heading; None for point robots), verified.
     #[pyo3(get)]
     summary: Py<PyAny>,
 }
@@ -84,7 +98,8 @@ pub struct Simulation {
     /// The map the robots ran on.
     #[pyo3(get)]
     map: Py<Map>,
-    /// goal, k, critical_points, map (report), simulation_seconds, runs (summaries).
+    /// goal, k, navigation (the function; for the harmonic one its harmonic measures and the
+    /// Green's function's residual), critical_points, map (report), simulation_seconds, runs.
     #[pyo3(get)]
     summary: Py<PyAny>,
 }
@@ -170,14 +185,33 @@ pub fn simulate(
         let critical = mission.check_critical_points(&CriticalPointParams::default());
         let runs = mission.run()?;
         let goal = mission.goal();
-        let k = mission.navigation().sphere_function().exponent();
-        Ok((runs, critical, goal, k, start.elapsed().as_secs_f64()))
+        let f = mission.navigation().sphere_function();
+        let k = f.exponent();
+        let navigation = match f.harmonic() {
+            Some(h) => json!({
+                "function": f.kind().name(),
+                "harmonic_measures": h.harmonic_measures(),
+                "green_residual": h.residual(),
+                "green_terms": h.terms(),
+            }),
+            None => json!({ "function": f.kind().name(), "k": k }),
+        };
+        Ok((
+            runs,
+            critical,
+            goal,
+            k,
+            navigation,
+            start.elapsed().as_secs_f64(),
+        ))
     });
-    let (runs, critical, goal, k, seconds) = outcome.map_err(|e| raise::<SimulationError>(&e))?;
+    let (runs, critical, goal, k, navigation, seconds) =
+        outcome.map_err(|e| raise::<SimulationError>(&e))?;
     let summaries: Vec<serde_json::Value> = runs.iter().map(|r| run_json(&lib_scene, r)).collect();
     let summary = json!({
         "goal": [goal.re, goal.im],
         "k": k,
+        "navigation": navigation,
         "critical_points": {
             "exponent": critical.exponent,
             "ok": critical.ok,
@@ -212,12 +246,19 @@ fn to_run(py: Python<'_>, r: &RobotRun, summary: &serde_json::Value) -> PyResult
         .set_item("verified", r.summary.verified())?;
     let arr = |v: Vec<f64>| PyArray1::from_vec(py, v).into_any().unbind();
     let carr = |v: Vec<C64>| PyArray1::from_vec(py, v).into_any().unbind();
+    let p = &r.record.poses;
+    let pose = |f: fn(&conav::sim::PoseSample) -> f64| {
+        (!p.is_empty()).then(|| arr(p.iter().map(f).collect()))
+    };
     Ok(Run {
         index: r.index,
         model: r.robot.model.name(),
         t: arr(s.iter().map(|s| s.t).collect()),
         x: carr(s.iter().map(|s| s.x).collect()),
         v: carr(s.iter().map(|s| s.v).collect()),
+        theta: pose(|p| p.theta),
+        speed: pose(|p| p.v),
+        omega: pose(|p| p.omega),
         phi: arr(s.iter().map(|s| s.phi).collect()),
         lyapunov: arr(s.iter().map(|s| s.lyapunov).collect()),
         summary: summary.unbind(),
@@ -252,5 +293,30 @@ fn run_json(scene: &conav::scene::Scene, r: &RobotRun) -> serde_json::Value {
             "max_increase": s.lyapunov.max_increase,
             "non_increasing": s.lyapunov.non_increasing,
         },
+        "unicycle": unicycle_json(r),
+    })
+}
+
+/// A unicycle run's limits against the recorded v, ω, and its final heading (null for point
+/// robots), as `conav simulate --json` writes it.
+fn unicycle_json(r: &RobotRun) -> serde_json::Value {
+    let (Some(u), Some(last)) = (r.robot.unicycle, r.record.poses.last()) else {
+        return serde_json::Value::Null;
+    };
+    let max = |f: fn(&conav::sim::PoseSample) -> f64| {
+        r.record
+            .poses
+            .iter()
+            .map(|p| f(p).abs())
+            .fold(0.0, f64::max)
+    };
+    json!({
+        "max_speed": u.max_speed,
+        "max_turn_rate": u.max_turn_rate,
+        "max_v": max(|p| p.v),
+        "max_omega": max(|p| p.omega),
+        "final_theta": last.theta,
+        "final_heading": u.final_heading,
+        "heading_error": u.final_heading.map(|h| conav::control::unicycle::wrap(last.theta - h).abs()),
     })
 }

@@ -1,8 +1,9 @@
 """conav — conformal navigation transformations for robot navigation in 2-D workspaces.
 
 A workspace (a bounded region with M smooth obstacles) is mapped conformally onto a sphere
-world (the unit disk minus M disks); a Koditschek–Rimon navigation function pulled back
-through the map drives kinematic and dynamic robots to a goal without touching an obstacle.
+world (the unit disk minus M disks); a navigation function (Koditschek–Rimon or harmonic)
+pulled back through the map drives kinematic, dynamic and differential-drive (unicycle) robots
+to a goal without touching an obstacle.
 This package is the Rust library itself, compiled (PyO3); arrays are evaluated in parallel in
 Rust with the GIL released.
 
@@ -14,6 +15,8 @@ Typical use::
     w, dw = T(np.array([0.1 + 0.2j, -0.3j])) # T and T′ at any array of points
     nav = T.navigation()                     # φ∘T for the scene's goal
     u = conav.Kinematic(nav).command(0.1 + 0.2j)
+    ctrl = conav.Controller(conav.Unicycle(nav, max_speed=0.5, max_turn_rate=2.0))
+    v, omega = ctrl.command((0.5, 0.2, 1.0)) # pose (x, y, θ) → command, limits applied
     sim = conav.simulate(scene, T)           # the scene's robots, as numpy arrays
 
 Points are complex numbers or arrays (any shape), or real arrays of shape (..., 2); answers
@@ -28,6 +31,7 @@ from ._conav import (
     ON_BOUNDARY,
     OUTSIDE,
     ControlError,
+    Controller,
     Dynamic,
     Error,
     EvalError,
@@ -43,12 +47,14 @@ from ._conav import (
     Simulation,
     SimulationError,
     SphereNavigation,
+    Unicycle,
     __version__,
     simulate,
 )
 
 __all__ = [
     "ControlError",
+    "Controller",
     "Dynamic",
     "Error",
     "EvalError",
@@ -68,6 +74,7 @@ __all__ = [
     "Simulation",
     "SimulationError",
     "SphereNavigation",
+    "Unicycle",
     "__version__",
     "simulate",
 ]

@@ -23,6 +23,10 @@ Points = Union[npt.ArrayLike, complex]
 """Points: a complex number or array of any shape, or a real array of shape (..., 2)."""
 Errors = Literal["raise", "nan"]
 """What a point that cannot be evaluated gives: an exception ("raise") or NaN answers."""
+Function = Literal["koditschek-rimon", "harmonic"]
+"""Which navigation function: Koditschek–Rimon (exponent k) or harmonic (no parameter)."""
+Pose = Union[Tuple[float, float, float], Tuple[complex, float], npt.ArrayLike]
+"""A unicycle pose (x, y, theta), (position, theta), or a real array of shape (3,) / (..., 3)."""
 Path = Union[str, PathLike]
 
 class Error(Exception):
@@ -44,7 +48,7 @@ class NavigationError(Error):
     """The navigation function could not be built (goal outside the free space, bad k)."""
 
 class ControlError(Error):
-    """An invalid controller parameter (gain, mass, damping, speed)."""
+    """An invalid controller parameter (gain, mass, damping, speed, limits, dt)."""
 
 class SimulationError(Error):
     """A mission could not be set up or a robot's run lost its guarantee."""
@@ -67,6 +71,7 @@ class Scene:
         robot_radius: Optional[float] = None,
         goal: Optional[Union[Sequence[float], complex]] = None,
         k: Optional[float] = None,
+        function: Optional[Function] = None,
         center: Optional[Union[Sequence[float], complex]] = None,
         robots: Optional[Sequence[dict[str, Any]]] = None,
         occupied_thresh: float = 0.65,
@@ -97,11 +102,14 @@ class Scene:
     def k(self) -> Optional[float]:
         """The navigation-function exponent, or None without [navigation]."""
     @property
+    def function(self) -> Optional[Function]:
+        """The navigation function of [navigation] (default "koditschek-rimon"), or None."""
+    @property
     def robot_radius(self) -> Optional[float]:
         """The robot radius the workspace was grown by, or None."""
     @property
     def robots(self) -> list[dict[str, Any]]:
-        """The robots: model, start (complex), gain, mass, damping, speed."""
+        """The robots: model, start (complex), gain, mass, damping, speed; unicycle limits."""
     @property
     def t_max(self) -> float:
         """The simulated time limit."""
@@ -158,19 +166,38 @@ class Map:
         """(T⁻¹(w), (T⁻¹)′(w)) for points of the closed sphere world."""
     def locate(self, z: Points) -> Tuple[Any, Any]:
         """(location, boundary) int64 arrays: INSIDE/ON_BOUNDARY/OUTSIDE and 0 outer, i+1 obstacle i, −1."""
-    def navigation(self, goal: Optional[complex] = None, k: Optional[int] = None) -> Navigation:
-        """φ∘T for the goal (default: the scene's) and exponent (default: the scene's, else 6)."""
+    def navigation(
+        self,
+        goal: Optional[complex] = None,
+        k: Optional[int] = None,
+        *,
+        function: Optional[Function] = None,
+    ) -> Navigation:
+        """φ∘T for the goal (default: the scene's), function and exponent (defaults: the scene's)."""
 
 class Navigation:
-    """The Koditschek–Rimon navigation function pulled back to the workspace, φ∘T."""
+    """A navigation function (Koditschek–Rimon or harmonic) pulled back to the workspace, φ∘T."""
 
-    def __init__(self, map: Map, goal: Optional[complex] = None, k: Optional[int] = None) -> None: ...
+    def __init__(
+        self,
+        map: Map,
+        goal: Optional[complex] = None,
+        k: Optional[int] = None,
+        *,
+        function: Optional[Function] = None,
+    ) -> None: ...
     @property
     def goal(self) -> complex:
         """The workspace goal."""
     @property
-    def k(self) -> int:
-        """The exponent k."""
+    def k(self) -> Optional[int]:
+        """The Koditschek–Rimon exponent k (None for the harmonic function)."""
+    @property
+    def function(self) -> Function:
+        """Which navigation function."""
+    @property
+    def harmonic_measures(self) -> Optional[npt.NDArray[np.float64]]:
+        """The harmonic function's a_k per obstacle (outer: 1 − their sum); None for Koditschek–Rimon."""
     @property
     def goal_image(self) -> complex:
         """T(goal)."""
@@ -189,17 +216,38 @@ class Navigation:
         """∇(φ∘T) = conj(T′)·∇φ(T), in the points' form."""
     def eval(self, z: Points, *, errors: Errors = "raise") -> Tuple[Any, Any]:
         """(value, gradient) from one evaluation of T per point."""
+    def hessian(self, z: Points, *, errors: Errors = "raise") -> npt.NDArray[np.float64]:
+        """The Hessian of φ∘T (from T″): shape points' shape + (2, 2)."""
 
 class SphereNavigation:
-    """The Koditschek–Rimon navigation function on a sphere world."""
+    """A navigation function (Koditschek–Rimon or harmonic) on a sphere world."""
 
-    def __init__(self, circles: npt.ArrayLike, goal: complex, k: int = 6) -> None: ...
+    def __init__(
+        self,
+        circles: npt.ArrayLike,
+        goal: complex,
+        k: Optional[int] = None,
+        *,
+        function: Function = "koditschek-rimon",
+    ) -> None: ...
     @property
     def goal(self) -> complex:
         """The goal q_d."""
     @property
-    def k(self) -> int:
-        """The exponent k."""
+    def k(self) -> Optional[int]:
+        """The Koditschek–Rimon exponent k (None for the harmonic function)."""
+    @property
+    def function(self) -> Function:
+        """Which navigation function."""
+    @property
+    def goal_curvature(self) -> float:
+        """The Hessian of φ at the goal is this times the identity."""
+    @property
+    def harmonic_measures(self) -> Optional[npt.NDArray[np.float64]]:
+        """The harmonic function's a_k per obstacle; None for Koditschek–Rimon."""
+    @property
+    def green_residual(self) -> Optional[Tuple[float, int]]:
+        """The harmonic function's (boundary residual, Fourier modes per circle); None for Koditschek–Rimon."""
     def value(self, w: Points) -> Any:
         """φ at the points (1 on and beyond the boundaries; NaN for NaN)."""
     def gradient(self, w: Points) -> Any:
@@ -242,6 +290,96 @@ class Dynamic:
     def command(self, x: Points, v: Points, *, errors: Errors = "raise") -> Any:
         """The force at position(s) x and velocity(ies) v (acceleration = force / mass)."""
 
+class Unicycle:
+    """A differential-drive robot on a navigation function: (v, ω) with |v| ≤ max_speed, |ω| ≤ max_turn_rate."""
+
+    def __init__(
+        self,
+        nav: Navigation,
+        max_speed: float = 0.5,
+        max_turn_rate: float = 2.0,
+        *,
+        max_acceleration: Optional[float] = None,
+        reverse: bool = False,
+        final_heading: Optional[float] = None,
+        heading_gain: Optional[float] = None,
+        slowdown_radius: Optional[float] = None,
+        handover_radius: Optional[float] = None,
+    ) -> None: ...
+    @property
+    def max_speed(self) -> float:
+        """|v| ≤ max_speed."""
+    @property
+    def max_turn_rate(self) -> float:
+        """|ω| ≤ max_turn_rate (rad/s)."""
+    @property
+    def max_acceleration(self) -> Optional[float]:
+        """|v̇| ≤ max_acceleration, or None."""
+    @property
+    def reverse(self) -> bool:
+        """Whether v < 0 is allowed."""
+    @property
+    def final_heading(self) -> Optional[float]:
+        """The heading to arrive with (wrapped to (−π, π]), or None."""
+    @property
+    def heading_gain(self) -> float:
+        """The heading gain k (1/s)."""
+    @property
+    def slowdown_radius(self) -> float:
+        """r of σ = d/√(d² + r²)."""
+    @property
+    def handover_radius(self) -> Optional[float]:
+        """The pose controller's ball around the goal (with a final heading), or None."""
+    @property
+    def heading_tolerance(self) -> float:
+        """The arrival tolerance of the final heading (rad)."""
+    @property
+    def goal(self) -> complex:
+        """The goal."""
+    @overload
+    def command(
+        self, pose: Tuple[float, float, float], speed: Optional[float] = None, *, dt: Optional[float] = None, errors: Errors = "raise"
+    ) -> Tuple[float, float]: ...
+    @overload
+    def command(
+        self, pose: npt.ArrayLike, speed: Optional[npt.ArrayLike] = None, *, dt: Optional[float] = None, errors: Errors = "raise"
+    ) -> Tuple[Any, Any]: ...
+    def evaluate(self, pose: Pose) -> dict[str, Any]:
+        """v, omega, phi, lyapunov and phase ("descent" / "final_pose") at one pose."""
+    def arrived(self, pose: Pose, tolerance: Optional[float] = None) -> bool:
+        """At the goal (and the final heading) within the tolerances."""
+
+class Controller:
+    """The real-time controller: one measured state → one command, limits applied."""
+
+    def __init__(
+        self,
+        robot: Union[Kinematic, Dynamic, Unicycle],
+        *,
+        dt: Optional[float] = None,
+        max_speed: Optional[float] = None,
+    ) -> None: ...
+    @property
+    def robot(self) -> Union[Kinematic, Dynamic, Unicycle]:
+        """The robot this controller drives."""
+    @property
+    def model(self) -> Literal["kinematic", "dynamic", "unicycle"]:
+        """The robot model."""
+    @property
+    def dt(self) -> Optional[float]:
+        """The control period, or None."""
+    @property
+    def max_speed(self) -> Optional[float]:
+        """A kinematic robot's speed limit, or None."""
+    def command(
+        self,
+        state: Union[Complex, Pose, npt.ArrayLike],
+        velocity: Optional[Union[Complex, float, npt.ArrayLike]] = None,
+        *,
+        dt: Optional[float] = None,
+    ) -> Any:
+        """Kinematic: velocity; dynamic: force (complex or (2,) as the state); unicycle: (v, omega)."""
+
 class Run:
     """One robot's run: arrays of the samples and the summary."""
 
@@ -250,6 +388,9 @@ class Run:
     t: npt.NDArray[np.float64]
     x: npt.NDArray[np.complex128]
     v: npt.NDArray[np.complex128]
+    theta: Optional[npt.NDArray[np.float64]]
+    speed: Optional[npt.NDArray[np.float64]]
+    omega: Optional[npt.NDArray[np.float64]]
     phi: npt.NDArray[np.float64]
     lyapunov: npt.NDArray[np.float64]
     summary: dict[str, Any]
