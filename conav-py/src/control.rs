@@ -445,15 +445,16 @@ impl Unicycle {
         self.law.goal()
     }
 
-    /// uni.command(pose, speed=0.0, *, dt=None, errors="raise") -> (v, omega)
+    /// uni.command(pose, speed=None, *, dt=None, errors="raise") -> (v, omega)
     ///
     /// The forward speed v and turn rate ω at `pose`: a tuple (x, y, theta) or
     /// (position, theta) with a complex position, or a real array of shape (3,) (answers:
     /// floats) or (..., 3) (answers: arrays of the poses' shape). With `dt` (the control
     /// period) and an acceleration limit, v is kept within speed ± max_acceleration·dt of the
-    /// current forward speed `speed` (a float or an array of the poses' shape); without `dt`
-    /// the law itself (as the simulator integrates it). A position outside the workspace or a
-    /// pose that is not finite raises `conav.EvalError` naming it (NaN with errors="nan").
+    /// current forward speed `speed` (a float or an array of the poses' shape; default 0);
+    /// without `dt` the law itself (as the simulator integrates it). A position outside the
+    /// workspace or a pose that is not finite raises `conav.EvalError` naming it (NaN with
+    /// errors="nan"); a speed that is not finite raises `ValueError`.
     #[pyo3(signature = (pose, speed = None, *, dt = None, errors = "raise"))]
     fn command<'py>(
         &self,
@@ -616,7 +617,8 @@ pub struct Controller {
     dt: Option<f64>,
     max_speed: Option<f64>,
     robot_object: Py<PyAny>,
-    pulled: Arc<Pulled>,
+    /// Keeps the navigation function `ctrl` borrows alive.
+    _pulled: Arc<Pulled>,
 }
 
 #[pymethods]
@@ -673,7 +675,7 @@ impl Controller {
             dt,
             max_speed,
             robot_object: robot.clone().unbind(),
-            pulled,
+            _pulled: pulled,
         })
     }
 

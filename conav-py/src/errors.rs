@@ -45,7 +45,7 @@ create_exception!(
     conav,
     ControlError,
     Error,
-    "An invalid controller parameter (gain, mass, damping, speed)."
+    "An invalid controller parameter (gain, mass, damping, speed, unicycle limits, final heading, dt)."
 );
 create_exception!(
     conav,

@@ -14,7 +14,6 @@ use conav::C64;
 use conav::conformal::ConformalMap;
 use conav::control::SteeringField;
 use conav::navigation::{FunctionKind, PulledBack, SphereFunction};
-use conav::transform::Transformation;
 use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;

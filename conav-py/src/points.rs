@@ -191,7 +191,7 @@ pub fn complex_out<'py>(
 /// two f64 with the alignment of f64), where an element-wise conversion was measured at 5 % of
 /// an evaluation of 10⁶ points.
 fn pairs_to_complex(xy: &[f64]) -> Vec<C64> {
-    debug_assert!(xy.len() % 2 == 0);
+    debug_assert!(xy.len().is_multiple_of(2));
     // SAFETY: Complex<f64> is #[repr(C)] with fields re, im: the layout of [f64; 2], with the
     // same alignment as f64; `xy` holds len/2 such pairs.
     unsafe { std::slice::from_raw_parts(xy.as_ptr().cast::<C64>(), xy.len() / 2) }.to_vec()
