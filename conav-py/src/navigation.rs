@@ -108,7 +108,7 @@ impl Navigation {
         };
         if kind == FunctionKind::Harmonic && k.is_some() {
             return Err(PyValueError::new_err(
-                "k is the Koditschek–Rimon exponent: the harmonic navigation function has no parameter",
+                "k is the Koditschek–Rimon exponent: the harmonic navigation function has no parameter (pass function=\"koditschek-rimon\" with k)",
             ));
         }
         let k = match (k, kind) {
@@ -359,7 +359,7 @@ impl SphereNavigation {
         let kind = function_kind(function)?;
         if kind == FunctionKind::Harmonic && k.is_some() {
             return Err(PyValueError::new_err(
-                "k is the Koditschek–Rimon exponent: the harmonic navigation function has no parameter",
+                "k is the Koditschek–Rimon exponent: the harmonic navigation function has no parameter (pass function=\"koditschek-rimon\" with k)",
             ));
         }
         let world = conav::transform::SphereWorld {

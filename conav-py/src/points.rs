@@ -84,13 +84,14 @@ fn asarray<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     numpy_function(obj.py(), &F, "asarray")?.call1((obj,))
 }
 
-/// `numpy.ascontiguousarray(obj, dtype)`: a copy only when needed.
+/// `numpy.require(obj, dtype, "CA")`: C-contiguous and aligned (what a Rust slice needs), a
+/// copy only when needed.
 fn contiguous<'py>(
     obj: &Bound<'py, PyAny>,
     dtype: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     static F: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
-    numpy_function(obj.py(), &F, "ascontiguousarray")?.call1((obj, dtype))
+    numpy_function(obj.py(), &F, "require")?.call1((obj, dtype, "CA"))
 }
 
 /// Reads points from `obj` (see the module documentation); `what` names the argument.
@@ -109,6 +110,7 @@ pub fn read(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Points> {
     // Fast paths: contiguous float64 and complex128 arrays are read without calling numpy.
     if let Ok(a) = obj.cast::<PyArrayDyn<C64>>()
         && a.is_c_contiguous()
+        && a.is_aligned()
     {
         // SAFETY: the GIL is held and the slice is copied at once, so no Python code can
         // write the array meanwhile; this crate never borrows numpy arrays mutably.
@@ -122,6 +124,7 @@ pub fn read(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Points> {
     }
     if let Ok(a) = obj.cast::<PyArrayDyn<f64>>()
         && a.is_c_contiguous()
+        && a.is_aligned()
     {
         let shape = pair_shape(a.shape(), what)?;
         // SAFETY: as above (GIL held, copied at once).

@@ -130,3 +130,25 @@ def test_locate(fig2):
     assert fig2.locate(0j) == (conav.INSIDE, -1)
     loc, _ = fig2.locate(np.zeros((3, 4, 2)))
     assert loc.shape == (3, 4)
+
+
+def unaligned(a):
+    """A copy of `a` whose data starts one byte off the element alignment."""
+    buf = np.zeros(a.nbytes + 1, np.uint8)
+    out = np.frombuffer(buf.data, dtype=a.dtype, count=a.size, offset=1).reshape(a.shape)
+    out[...] = a
+    assert not out.flags.aligned and out.flags.c_contiguous
+    return out
+
+
+def test_unaligned_arrays(fig2, pts):
+    w0, dw0 = reference(fig2, pts)
+    w, dw = fig2(unaligned(pts))
+    assert np.array_equal(w, w0) and np.array_equal(dw, dw0)
+    xy = np.stack([pts.real, pts.imag], -1)
+    w, _ = fig2(unaligned(xy))
+    assert np.array_equal(w[:, 0], w0.real) and np.array_equal(w[:, 1], w0.imag)
+    uni = conav.Unicycle(fig2.navigation())
+    poses = np.stack([pts.real, pts.imag, np.zeros(24)], -1)
+    v, omega = uni.command(poses)
+    assert [np.array_equal(a, b) for a, b in zip(uni.command(unaligned(poses)), (v, omega))] == [True, True]
