@@ -107,8 +107,9 @@ def main():
           f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     print("| what | Python | Rust | Python / Rust |")
     print("|---|---|---|---|")
-    print(f"| map.eval, 10⁶ complex points | {med(py_c) * 1e3:.1f} ms | {med(rust) * 1e3:.1f} ms | {med(py_c) / med(rust):.3f} |")
-    print(f"| map.eval, 10⁶ points as (N, 2) floats | {med(py_xy) * 1e3:.1f} ms | {med(rust) * 1e3:.1f} ms | {med(py_xy) / med(rust):.3f} |")
+    # Minima too: on a loaded machine they are the runs least disturbed by other processes.
+    print(f"| map.eval, 10⁶ complex points | {med(py_c) * 1e3:.1f} ms (min {min(py_c) * 1e3:.1f}) | {med(rust) * 1e3:.1f} ms (min {min(rust) * 1e3:.1f}) | {med(py_c) / med(rust):.3f} (min/min {min(py_c) / min(rust):.3f}) |")
+    print(f"| map.eval, 10⁶ points as (N, 2) floats | {med(py_xy) * 1e3:.1f} ms (min {min(py_xy) * 1e3:.1f}) | {med(rust) * 1e3:.1f} ms (min {min(rust) * 1e3:.1f}) | {med(py_xy) / med(rust):.3f} (min/min {min(py_xy) / min(rust):.3f}) |")
     print(f"| conversions alone, complex | {med(conv_c) * 1e3:.1f} ms | – | {med(conv_c) / med(rust):.3f} of the Rust batch |")
     print(f"| conversions alone, (N, 2) | {med(conv_xy) * 1e3:.1f} ms | – | {med(conv_xy) / med(rust):.3f} of the Rust batch |")
     print(f"| Kinematic.command(complex) | {med(cmd) * 1e6:.2f} µs | {med(cmd_rust) * 1e6:.2f} µs | overhead {(med(cmd) - med(cmd_rust)) * 1e6:.2f} µs |")

@@ -7,7 +7,7 @@ use crate::report;
 use crate::scene::Scene;
 use conav::C64;
 use conav::conformal::{ConformalMap, KoebeParams, NodeCount};
-use conav::transform::{BoundaryRole, Location, MapValue, Transformation};
+use conav::transform::{BoundaryRole, Location, Transformation};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -317,14 +317,15 @@ impl Map {
     }
 }
 
-/// Points per call of the library's batch evaluation: the answers of one block (~40 B each)
-/// stay in cache while they are split into T and T′, instead of a 40 MB vector for 10⁶
-/// points; each block is still spread over every core by `eval_into`.
-const BLOCK: usize = 1 << 14;
+/// Points per parallel task (as the library's `eval_into`).
+const MIN_TASK: usize = 256;
 
-/// The library's batch evaluation (`eval_into`, block by block), split into T and T′ (NaN
-/// where a point fails) in parallel too, so the only serial pass over the points is the copy
-/// of the input; with the first failure.
+/// T and T′ at every point (NaN where a point fails), with the first failure: the library's
+/// batch evaluation (`eval_into` is `Transformation::eval` per point, in parallel) in one
+/// parallel pass writing straight into the two answers. Earlier versions called `eval_into`
+/// on blocks of 2¹⁴ points and split each block's answers in a second parallel pass: ~180
+/// fork-joins per 10⁶ points, each waiting for the slowest thread, which cost 10–20 % on a
+/// loaded machine (other processes preempt a worker inside every join).
 #[allow(clippy::type_complexity)]
 pub fn eval_split(
     map: &ConformalMap,
@@ -335,35 +336,23 @@ pub fn eval_split(
     Option<(usize, conav::transform::EvalError)>,
 ) {
     use rayon::prelude::*;
-    let mut buf = vec![Ok(MapValue { w: NAN, dw: NAN }); zs.len().min(BLOCK)];
-    let mut first_error = None;
     let mut w = vec![NAN; zs.len()];
     let mut dw = vec![NAN; zs.len()];
-    for (b, ((block, w), dw)) in zs
-        .chunks(BLOCK)
-        .zip(w.chunks_mut(BLOCK))
-        .zip(dw.chunks_mut(BLOCK))
+    let first_error = w
+        .par_iter_mut()
+        .zip(dw.par_iter_mut())
+        .zip(zs.par_iter())
         .enumerate()
-    {
-        let out = &mut buf[..block.len()];
-        map.eval_into(block, out);
-        out.par_iter()
-            .zip(w.par_iter_mut())
-            .zip(dw.par_iter_mut())
-            .with_min_len(1024)
-            .for_each(|((r, w), dw)| {
-                if let Ok(v) = r {
-                    *w = v.w;
-                    *dw = v.dw;
-                }
-            });
-        if first_error.is_none()
-            && let Some(k) = out.par_iter().position_first(|r| r.is_err())
-            && let Err(e) = &out[k]
-        {
-            first_error = Some((b * BLOCK + k, e.clone()));
-        }
-    }
+        .with_min_len(MIN_TASK)
+        .filter_map(|(k, ((w, dw), &z))| match map.eval(z) {
+            Ok(v) => {
+                *w = v.w;
+                *dw = v.dw;
+                None
+            }
+            Err(e) => Some((k, e)),
+        })
+        .min_by_key(|(k, _)| *k);
     (w, dw, first_error)
 }
 

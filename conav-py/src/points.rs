@@ -11,7 +11,7 @@
 //!
 //! Every input is copied into Rust memory before the GIL is released, so another Python thread
 //! writing the array meanwhile cannot race with the evaluation (one memcpy, also for real
-//! (..., 2) arrays: ~1 % of an evaluation). Answers are handed to numpy without a copy (a real
+//! (..., 2) arrays: a few % of an evaluation). Answers are handed to numpy without a copy (a real
 //! (..., 2) answer reuses the complex vector's memory). Bad dtypes raise `TypeError`, bad
 //! shapes `ValueError`.
 
