@@ -2,7 +2,8 @@
 //! calls, timed inside Rust, so both numbers of the benchmark table come from one process on
 //! the same points.
 
-use crate::control::{Controller, Kinematic};
+use crate::control::Kinematic;
+use crate::controller::Controller;
 use crate::map::Map;
 use crate::points;
 use conav::control::{Pose, RobotState};

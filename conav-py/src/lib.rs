@@ -9,14 +9,16 @@
 //! * [`report`] — `map.report` / `map.timing()` as the dicts of `conav map --json`.
 //! * [`navigation`] — `Navigation` (φ∘T with its Hessian) and `SphereNavigation` (φ), for the
 //!   Koditschek–Rimon and the harmonic navigation functions.
-//! * [`control`] — `Kinematic`, `Dynamic` and `Unicycle` laws (`command` on arrays of states)
-//!   and the real-time `Controller` (one state → one command, limits applied).
+//! * [`control`] — `Kinematic` and `Dynamic` laws: `command` on arrays of states.
+//! * [`unicycle`] — `Unicycle`: the differential-drive law, (v, ω) on arrays of poses.
+//! * [`controller`] — the real-time `Controller`: one state → one command, limits applied.
 //! * [`simulate`] — `simulate(scene)`: runs as numpy arrays (with θ, v, ω for unicycles) and
 //!   the summary.
 //! * [`bench`] — private timing helpers for `conav-py/bench` (the Rust side of each number).
 
 pub mod bench;
 pub mod control;
+pub mod controller;
 pub mod errors;
 pub mod map;
 pub mod navigation;
@@ -24,6 +26,7 @@ pub mod points;
 pub mod report;
 pub mod scene;
 pub mod simulate;
+pub mod unicycle;
 
 use pyo3::prelude::*;
 
@@ -36,8 +39,8 @@ fn _conav(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<navigation::SphereNavigation>()?;
     m.add_class::<control::Kinematic>()?;
     m.add_class::<control::Dynamic>()?;
-    m.add_class::<control::Unicycle>()?;
-    m.add_class::<control::Controller>()?;
+    m.add_class::<unicycle::Unicycle>()?;
+    m.add_class::<controller::Controller>()?;
     m.add_class::<simulate::Run>()?;
     m.add_class::<simulate::Simulation>()?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;

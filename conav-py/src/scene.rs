@@ -69,9 +69,9 @@ impl Scene {
     }
 
     /// Scene.from_occupancy(data, resolution, origin, *, robot_radius=None, goal=None, k=None,
-    /// function=None, center=None, robots=(), occupied_thresh=0.65, free_thresh=0.196, smoothing=None,
-    /// min_speck_cells=None, tolerance=None, nodes=None, t_max=None, goal_tolerance=None,
-    /// name="occupancy grid") -> Scene
+    /// function=None, center=None, robots=(), occupied_thresh=0.65, free_thresh=0.196,
+    /// smoothing=None, min_speck_cells=None, tolerance=None, nodes=None, t_max=None,
+    /// goal_tolerance=None, name="occupancy grid") -> Scene
     ///
     /// A scene on a grid map held in memory, e.g. a `nav_msgs/OccupancyGrid` message:
     /// `data` is the (height, width) integer array `np.reshape(msg.data, (h, w))` with row 0
