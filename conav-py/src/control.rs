@@ -1,5 +1,7 @@
-//! `conav.Kinematic` and `conav.Dynamic`: the feedback laws of the library's `control`
-//! module on a `Navigation`, one command per state (or per row of an array of states).
+//! `conav.Kinematic` and `conav.Dynamic`: the point robots' feedback laws of the library's
+//! `control` module on a `Navigation`, one command per state (or per row of an array of
+//! states). The unicycle is in [`crate::unicycle`], the real-time `Controller` in
+//! [`crate::controller`].
 //!
 //! ```text
 //! Kinematic.command(x)    u = −K ∇φ̃(x)  (× the speed normalisation s(x) if speed is set)
@@ -20,10 +22,10 @@ use pyo3::prelude::*;
 use std::sync::Arc;
 
 /// Arrays of more points than this are evaluated with the GIL released.
-const DETACH_ABOVE: usize = 64;
+pub const DETACH_ABOVE: usize = 64;
 
 /// Runs `f` on the points, with the GIL released for large batches.
-fn run<T: Send>(py: Python<'_>, n: usize, f: impl FnOnce() -> T + Send) -> T {
+pub fn run<T: Send>(py: Python<'_>, n: usize, f: impl FnOnce() -> T + Send) -> T {
     if n > DETACH_ABOVE { py.detach(f) } else { f() }
 }
 
@@ -49,8 +51,8 @@ fn check(
 /// `conav.ControlError`.
 #[pyclass(frozen, module = "conav", name = "Kinematic")]
 pub struct Kinematic {
-    law: LibKinematic,
-    pulled: Arc<Pulled>,
+    pub law: LibKinematic,
+    pub pulled: Arc<Pulled>,
 }
 
 #[pymethods]
@@ -139,14 +141,20 @@ impl Kinematic {
     }
 }
 
+/// Why a dynamic command failed at a point.
+enum Failure {
+    Eval(conav::transform::EvalError),
+    Velocity(C64),
+}
+
 /// The dynamic robot m ẍ = u = −K ∇φ̃(x) − λ ẋ.
 ///
 /// `Dynamic(nav, gain=1.0, mass=1.0, damping=1.0)`; invalid parameters raise
 /// `conav.ControlError`.
 #[pyclass(frozen, module = "conav", name = "Dynamic")]
 pub struct Dynamic {
-    law: LibDynamic,
-    pulled: Arc<Pulled>,
+    pub law: LibDynamic,
+    pub pulled: Arc<Pulled>,
 }
 
 #[pymethods]
@@ -187,7 +195,8 @@ impl Dynamic {
     /// dyn.command(x, v, *, errors="raise") -> u
     ///
     /// The force at position(s) x with velocity(ies) v (same form and shape as x); the
-    /// acceleration is u / mass. Errors as `Kinematic.command`.
+    /// acceleration is u / mass. Errors as `Kinematic.command`; a velocity that is not finite
+    /// raises `conav.EvalError` naming it (NaN with errors="nan").
     #[pyo3(signature = (x, v, *, errors = "raise"))]
     fn command<'py>(
         &self,
@@ -213,17 +222,33 @@ impl Dynamic {
                 .iter()
                 .zip(vs)
                 .enumerate()
-                .map(|(k, (&x, &v))| match law.query(nav, x, v) {
-                    Ok(q) => q.u,
-                    Err(e) => {
-                        first.get_or_insert((k, e));
-                        NAN
+                .map(|(k, (&x, &v))| {
+                    if !(v.re.is_finite() && v.im.is_finite()) {
+                        first.get_or_insert((k, Failure::Velocity(v)));
+                        return NAN;
+                    }
+                    match law.query(nav, x, v) {
+                        Ok(q) => q.u,
+                        Err(e) => {
+                            first.get_or_insert((k, Failure::Eval(e)));
+                            NAN
+                        }
                     }
                 })
                 .collect();
             (u, first)
         });
-        check(&pts, first, on_error)?;
+        if let (OnError::Raise, Some((k, f))) = (on_error, first) {
+            return Err(match f {
+                Failure::Eval(e) => EvalError::new_err(format!("{}: {e}", pts.describe("x", k))),
+                Failure::Velocity(v) => EvalError::new_err(format!(
+                    "{} = ({}, {}) is not finite",
+                    vel.describe("v", k),
+                    v.re,
+                    v.im
+                )),
+            });
+        }
         points::complex_out(py, &pts.form, u)
     }
 
@@ -234,6 +259,19 @@ impl Dynamic {
             self.law.mass(),
             self.law.damping()
         )
+    }
+}
+
+/// Checks a limit the library does not check itself (a `Controller`'s `dt` and `max_speed`).
+pub fn positive(name: &'static str, value: f64) -> PyResult<f64> {
+    if value > 0.0 && value.is_finite() {
+        Ok(value)
+    } else {
+        Err(raise::<ControlError>(&conav::control::ControlError {
+            name,
+            value,
+            requirement: "positive and finite",
+        }))
     }
 }
 
