@@ -1,11 +1,9 @@
 //! `map.report` and `map.timing()`: the fields of `conav map --json` as Python dicts.
 //!
-//! The JSON is built here with the same field names as conav-cli's `map_cmd` (the CLI's
-//! functions live in a binary crate and print-oriented code; the pytest suite checks that the
-//! keys agree with `conav map --json`, so a new CLI field shows up as a failing test).
+//! The JSON comes from the library's `conav::report`, the same source as `conav map --json`
+//! (the pytest suite checks that the keys agree).
 
 use conav::conformal::ConformalMap;
-use conav::conformal::cells::Cells;
 use conav::scene::Scene;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -13,58 +11,7 @@ use serde_json::{Value, json};
 
 /// The report of `map` as `conav map --json` prints it, without the timing fields.
 pub fn map_json(map: &ConformalMap, scene: &Scene) -> Value {
-    let r = map.report();
-    let mut v = json!({
-        "converged": r.converged(),
-        "termination": format!("{:?}", r.termination),
-        "sweeps": r.sweeps,
-        "change": finite_or_null(r.change()),
-        "best_change": finite_or_null(r.best_change()),
-        "history": r.history.iter().map(|&c| finite_or_null(c)).collect::<Vec<_>>(),
-        "nodes": r.nodes,
-        "center": [r.center.re, r.center.im],
-        "circularity": finite_or_null(r.max_circularity()),
-        "circularity_per_boundary": r.circularity.iter().map(|&c| finite_or_null(c)).collect::<Vec<_>>(),
-        "resolution_per_boundary": r.resolution.iter().map(|&c| finite_or_null(c)).collect::<Vec<_>>(),
-        "c_spread": finite_or_null(r.c_spread),
-        "refinements": r.refinements,
-        "factorizations": r.factorizations,
-        "refined_solves": r.refined_solves,
-        "build_seconds": r.build_seconds,
-        "circles": r.circles.iter().map(|d| json!({"center": [d.center.re, d.center.im], "radius": d.radius})).collect::<Vec<_>>(),
-    });
-    let report = map.compact_report();
-    let (forward, inverse) = map.composed().compact().cells();
-    let cells = |c: Option<&Cells>| {
-        c.map(|c| {
-            json!({
-                "leaves": c.leaf_count(),
-                "max_direct_nodes": c.max_near_nodes(),
-                "bytes": c.bytes(),
-            })
-        })
-    };
-    v["compact"] = json!({
-        "nodes": report.kept_nodes(),
-        "built_nodes": report.built_nodes(),
-        "agreement": report.agreement.as_ref().map(|a| json!({"value": a.value(), "deriv": a.deriv(), "points": a.points()})),
-        "cells": cells(forward),
-        "inverse_cells": cells(inverse),
-    });
-    if let Some(grid) = &scene.occupancy {
-        let g = grid.free_space.field.grid();
-        v["occupancy"] = json!({
-            "width": g.width(),
-            "height": g.height(),
-            "resolution": g.resolution(),
-            "specks_removed": grid.free_space.specks.specks.len(),
-            "traced_at": grid.free_space.clearance,
-            "smoothing": grid.smoothing,
-            "clearance_kept": grid.clearance,
-            "robot_radius": scene.robot_radius.unwrap_or(0.0),
-        });
-    }
-    v
+    conav::report::map_json(map, scene)
 }
 
 /// The timing fields of `conav map --json`: medians on this machine, the control query at
@@ -89,10 +36,6 @@ pub fn timing(
         "query_ns": t.query_ns,
         "inverse_ns": t.inverse_ns,
     }))
-}
-
-fn finite_or_null(x: f64) -> Value {
-    if x.is_finite() { json!(x) } else { Value::Null }
 }
 
 /// A JSON value as Python objects (dict, list, str, int, float, bool, None).
