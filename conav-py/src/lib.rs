@@ -6,6 +6,8 @@
 //!   in the same form; the `errors="raise"|"nan"` policy.
 //! * [`scene`] — `Scene`: files, TOML text, in-memory occupancy grids.
 //! * [`map`] — `Map`: build/load/save, batch T, T′, T⁻¹ and point location.
+//! * [`atlas`] — `Atlas`: a building covered by conformal charts — build/load/save, eval with
+//!   the chart of every point, routes, the scene's robots run through it.
 //! * [`report`] — `map.report` / `map.timing()` as the dicts of `conav map --json`.
 //! * [`navigation`] — `Navigation` (φ∘T with its Hessian) and `SphereNavigation` (φ), for the
 //!   Koditschek–Rimon and the harmonic navigation functions.
@@ -16,6 +18,7 @@
 //!   the summary.
 //! * [`bench`] — private timing helpers for `conav-py/bench` (the Rust side of each number).
 
+pub mod atlas;
 pub mod bench;
 pub mod control;
 pub mod controller;
@@ -35,6 +38,7 @@ fn _conav(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     m.add_class::<scene::Scene>()?;
     m.add_class::<map::Map>()?;
+    m.add_class::<atlas::Atlas>()?;
     m.add_class::<navigation::Navigation>()?;
     m.add_class::<navigation::SphereNavigation>()?;
     m.add_class::<control::Kinematic>()?;

@@ -1,0 +1,226 @@
+//! `conav.Atlas`: a building's free space covered by overlapping conformal charts (rooms behind
+//! doors, long corridors), as `conav map` builds it for a grid scene: build (GIL released),
+//! save/load, the charts' report, T and T′ with the chart of every point, routes, and the
+//! scene's robots run through it.
+
+use crate::errors::{EvalError, MapError, SimulationError, raise};
+use crate::points::{self, Points};
+use crate::report;
+use crate::scene::Scene;
+use conav::C64;
+use conav::atlas::Atlas as LibAtlas;
+use conav::mission::AtlasMission;
+use conav::mission::atlas::{build_atlas, plan_atlas};
+use conav::transform::Transformation;
+use numpy::PyArray1;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::sync::Arc;
+
+/// Overlapping conformal charts covering a scene's free space, each with its own map onto
+/// its own sphere world.
+///
+/// `Atlas.build(scene)` builds the atlas `conav map` would (a grid scene with
+/// `atlas = "auto"`, the default, whose free space has narrow places; a scene of curves with
+/// `atlas = "auto"` set); `atlas.eval(z)` gives the chart holding each point deepest and that
+/// chart's T, T′; `atlas.route(start, goal)` the charts a robot passes; `atlas.simulate()`
+/// runs the scene's robots through the charts. Immutable and safe to share between threads.
+#[pyclass(frozen, module = "conav", name = "Atlas")]
+pub struct Atlas {
+    pub inner: Arc<LibAtlas>,
+    pub scene: Py<Scene>,
+}
+
+fn no_plan() -> PyErr {
+    PyValueError::new_err(
+        "one chart serves this scene's free space (or workspace.atlas = \"off\"): use Map.build",
+    )
+}
+
+#[pymethods]
+impl Atlas {
+    /// Atlas.build(scene) -> Atlas
+    ///
+    /// Decomposes the scene's free space at its narrow places and builds every chart's map
+    /// (GIL released). Raises `ValueError` if one chart serves the scene (use `Map.build`),
+    /// `conav.MapError` if no chart can be built.
+    #[staticmethod]
+    fn build(py: Python<'_>, scene: Py<Scene>) -> PyResult<Atlas> {
+        let lib = scene.get().inner.clone();
+        let plan = plan_atlas(&lib).ok_or_else(no_plan)?;
+        let atlas = py
+            .detach(|| build_atlas(&plan))
+            .map_err(|e| raise::<MapError>(&e))?;
+        Ok(Atlas {
+            inner: Arc::new(atlas),
+            scene,
+        })
+    }
+
+    /// Atlas.load(path, scene) -> Atlas
+    ///
+    /// Loads an atlas saved by `atlas.save` or `conav map --save`, checked against the scene's
+    /// grid and robot radius (`conav.MapError` otherwise).
+    #[staticmethod]
+    fn load(py: Python<'_>, path: std::path::PathBuf, scene: Py<Scene>) -> PyResult<Atlas> {
+        let lib = scene.get().inner.clone();
+        let plan = plan_atlas(&lib).ok_or_else(no_plan)?;
+        let atlas = py
+            .detach(|| LibAtlas::load(&path, &plan.grid, plan.robot_radius, &plan.params))
+            .map_err(|e| raise::<MapError>(&e))?;
+        Ok(Atlas {
+            inner: Arc::new(atlas),
+            scene,
+        })
+    }
+
+    /// atlas.save(path) -> None: every chart's region and map in one versioned file.
+    fn save(&self, py: Python<'_>, path: std::path::PathBuf) -> PyResult<()> {
+        let atlas = self.inner.clone();
+        py.detach(|| atlas.save(&path))
+            .map_err(|e| raise::<MapError>(&e))
+    }
+
+    /// The report as a dict with the fields of `conav map --json` on an atlas: per chart its
+    /// piece, centre, sweeps, best_change, nodes, aspect, crowding and map report; not_built;
+    /// doors.
+    #[getter]
+    fn report<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        report::to_python(py, &conav::report::atlas_json(&self.inner))
+    }
+
+    /// The number of charts.
+    fn __len__(&self) -> usize {
+        self.inner.charts.len()
+    }
+
+    /// atlas.eval(z) -> (chart, w, dw)
+    ///
+    /// For every point of `z` (complex of any shape, or real (..., 2)): the chart holding it
+    /// deepest (int array, -1 outside every chart) and that chart's T(z), T′(z) in the forms of
+    /// `Map.eval` (NaN outside every chart).
+    fn eval<'py>(
+        &self,
+        py: Python<'py>,
+        z: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let pts: Points = points::read(z, "z")?;
+        let atlas = self.inner.clone();
+        let zs = &pts.zs;
+        let (charts, w, dw) = py.detach(|| {
+            let nan = C64::new(f64::NAN, f64::NAN);
+            let mut out = (Vec::new(), Vec::new(), Vec::new());
+            for &z in zs.iter() {
+                let best = atlas
+                    .charts_at(z)
+                    .into_iter()
+                    .max_by(|a, b| a.1.total_cmp(&b.1));
+                match best.map(|(i, _)| (i, atlas.charts[i].map.eval(z))) {
+                    Some((i, Ok(v))) => {
+                        out.0.push(i as i64);
+                        out.1.push(v.w);
+                        out.2.push(v.dw);
+                    }
+                    Some((i, Err(e))) => return Err((i, e)),
+                    None => {
+                        out.0.push(-1);
+                        out.1.push(nan);
+                        out.2.push(nan);
+                    }
+                }
+            }
+            Ok(out)
+        })
+        .map_err(|(i, e)| {
+            EvalError::new_err(format!("chart {i}: {e}"))
+        })?;
+        Ok((
+            points::int_out(py, &pts.form, charts)?,
+            points::complex_out(py, &pts.form, w)?,
+            points::complex_out(py, &pts.form, dw)?,
+        ))
+    }
+
+    /// atlas.route(start, goal) -> dict
+    ///
+    /// The route a robot from `start` to `goal` (complex) follows: `charts`, `local_goals`
+    /// (complex, the last the goal), `balls` (switching-ball radii), `length`. Raises
+    /// `conav.SimulationError` naming the point or the narrowest door if there is none.
+    fn route<'py>(&self, py: Python<'py>, start: C64, goal: C64) -> PyResult<Bound<'py, PyDict>> {
+        let route = self
+            .inner
+            .route(start, goal)
+            .map_err(|e| raise::<SimulationError>(&e))?;
+        let d = PyDict::new(py);
+        d.set_item("charts", route.charts())?;
+        d.set_item(
+            "local_goals",
+            PyArray1::from_vec(py, route.stages.iter().map(|s| s.goal).collect()),
+        )?;
+        d.set_item(
+            "balls",
+            PyArray1::from_vec(py, route.stages.iter().map(|s| s.ball).collect()),
+        )?;
+        d.set_item("length", route.length)?;
+        Ok(d)
+    }
+
+    /// atlas.simulate() -> list[dict]
+    ///
+    /// Runs the scene's robots through the atlas (GIL released), one dict per robot: `index`,
+    /// `model`, `reached_goal`, `stop`, `time`, `t`, `x` (complex positions), `v`, `phi` (the
+    /// navigation function of the chart in use), `chart` (per sample), `route`, `switch_times`,
+    /// `closest_to_blocked` (the path's smallest distance to an occupied cell).
+    fn simulate<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        let atlas = self.inner.clone();
+        let scene = self.scene.get().inner.clone();
+        let runs = py
+            .detach(|| AtlasMission::from_scene(&atlas, &scene).and_then(|m| m.run()))
+            .map_err(|e| raise::<SimulationError>(&e))?;
+        runs.into_iter()
+            .map(|r| {
+                let d = PyDict::new(py);
+                let rec = &r.run.record;
+                d.set_item("index", r.run.index)?;
+                d.set_item("model", r.run.robot.model.name())?;
+                d.set_item("reached_goal", r.run.summary.reached_goal)?;
+                d.set_item("stop", format!("{:?}", rec.stop))?;
+                d.set_item("time", rec.final_time)?;
+                d.set_item("t", PyArray1::from_vec(py, rec.samples.iter().map(|s| s.t).collect()))?;
+                d.set_item("x", PyArray1::from_vec(py, rec.samples.iter().map(|s| s.x).collect()))?;
+                d.set_item("v", PyArray1::from_vec(py, rec.samples.iter().map(|s| s.v).collect()))?;
+                d.set_item(
+                    "phi",
+                    PyArray1::from_vec(py, rec.samples.iter().map(|s| s.phi).collect()),
+                )?;
+                d.set_item(
+                    "chart",
+                    PyArray1::from_vec(py, r.charts.iter().map(|&c| c as i64).collect()),
+                )?;
+                d.set_item("route", r.route.charts())?;
+                d.set_item(
+                    "switch_times",
+                    PyArray1::from_vec(py, r.handovers.iter().map(|h| h.t).collect()),
+                )?;
+                d.set_item("closest_to_blocked", r.closest_to_blocked)?;
+                Ok(d)
+            })
+            .collect()
+    }
+
+    /// The scene this atlas belongs to.
+    #[getter]
+    fn scene(&self, py: Python<'_>) -> Py<Scene> {
+        self.scene.clone_ref(py)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Atlas({} charts over {} pieces, {} doors)",
+            self.inner.charts.len(),
+            self.inner.decomposition.pieces.len(),
+            self.inner.decomposition.doors.len()
+        )
+    }
+}
