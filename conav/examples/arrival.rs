@@ -193,8 +193,14 @@ fn defaults(model: RobotModel, start: C64) -> RobotSpec {
         start,
         gain: DEFAULT_GAIN,
         mass: DEFAULT_MASS,
-        damping: DEFAULT_DAMPING,
-        speed: (model == RobotModel::Kinematic).then_some(DEFAULT_SPEED),
+        // The normalised dynamic law damps by itself (scene default damping 0).
+        damping: if model == RobotModel::Dynamic {
+            0.0
+        } else {
+            DEFAULT_DAMPING
+        },
+        speed: matches!(model, RobotModel::Kinematic | RobotModel::Dynamic)
+            .then_some(DEFAULT_SPEED),
         unicycle: None,
     }
 }

@@ -1,10 +1,13 @@
 //! The feedback laws: u against an independent computation, the speed profile's magnitude,
-//! direction and path preservation, and parameter validation.
+//! direction and path preservation, the normalised dynamic law's force against the gradient
+//! of its potential and its runs (energy, speed, arrival), and parameter validation.
 
 use conav::C64;
-use conav::control::{ControlError, DEFAULT_SPEED_FLOOR, Dynamic, Kinematic, SpeedProfile};
-use conav::navigation::PulledBack;
+use conav::control::{
+    ControlError, DEFAULT_BARRIER_OFFSET, DEFAULT_SPEED_FLOOR, Dynamic, Kinematic, SpeedProfile,
+};
 use conav::navigation::testing::EccentricAnnulus;
+use conav::navigation::{FunctionKind, PulledBack};
 use conav::sim::{RunRecord, SimParams, Simulator};
 use conav::transform::{Location, Transformation};
 use rand::{Rng, SeedableRng, rngs::StdRng};
@@ -235,4 +238,141 @@ fn invalid_parameters_name_the_field() {
         Dynamic::new(1.0, 1.0, 0.0).is_ok(),
         "λ = 0 is allowed (no convergence)"
     );
+}
+
+/// Ψ(φ̃(z)) = ln((1 + δ)/(1 − φ̃ + δ)) by the navigation function's value alone.
+fn potential(nav: &PulledBack<'_, EccentricAnnulus>, z: C64) -> f64 {
+    let phi = nav.value(z).unwrap();
+    ((1.0 + DEFAULT_BARRIER_OFFSET) / (1.0 - phi + DEFAULT_BARRIER_OFFSET)).ln()
+}
+
+#[test]
+fn normalised_dynamic_force_is_the_potential_gradient_plus_damping() {
+    let map = annulus();
+    let goal = C64::new(-0.5, 0.3);
+    for kind in [FunctionKind::KoditschekRimon, FunctionKind::Harmonic] {
+        let nav = PulledBack::with_function(&map, goal, kind, 6).unwrap();
+        let (m, v, r) = (2.0, 0.5, 0.05);
+        let law = Dynamic::new(1.5, m, 0.0)
+            .unwrap()
+            .with_speed(SpeedProfile::new(v, r).unwrap());
+        let c = nav.goal_curvature();
+        let k = law.stiffness(c);
+        // The well K c |x − x_d|²/2 of mass m rings at the rate v/r (times √gain).
+        assert!(
+            (k * c - 1.5 * m * (v / r) * (v / r)).abs() <= 1e-13 * k * c,
+            "{kind}: K c = {} vs {}",
+            k * c,
+            1.5 * m * (v / r) * (v / r)
+        );
+        let mut worst = 0.0f64;
+        for z in random_points(&map, 200, 7) {
+            let mut out = Vec::new();
+            map.clearances(z, &mut out);
+            if out.iter().copied().fold(f64::INFINITY, f64::min) < 0.02 {
+                continue;
+            }
+            // At rest the force is −K ∇Ψ(φ̃): central differences of Ψ(φ̃).
+            let h = 1e-5;
+            let grad = C64::new(
+                potential(&nav, z + h) - potential(&nav, z - h),
+                potential(&nav, z + C64::new(0.0, h)) - potential(&nav, z - C64::new(0.0, h)),
+            ) / (2.0 * h);
+            let f = law.query(&nav, z, C64::new(0.0, 0.0)).unwrap().u;
+            let err = (f + k * grad).norm() / (k * grad.norm()).max(1e-300);
+            worst = worst.max(err);
+            // Moving, the rest of the force is a damping: (F + K∇Ψ)·v = −λ|v|² < 0, and
+            // λ ≥ K|∇Ψ|/v (the cruise balance).
+            let vel = C64::new(0.3, -0.1);
+            let extra = law.query(&nav, z, vel).unwrap().u - f;
+            let lambda = -(extra.conj() * vel).re / vel.norm_sqr();
+            assert!(
+                (extra + lambda * vel).norm() <= 1e-12 * extra.norm(),
+                "{kind}: the velocity part {extra} is not along −v at {z}"
+            );
+            assert!(
+                lambda >= k * grad.norm() / v * (1.0 - 1e-6),
+                "{kind}: λ = {lambda} below K|∇Ψ|/v = {} at {z}",
+                k * grad.norm() / v
+            );
+        }
+        assert!(
+            worst < 1e-5,
+            "{kind}: force vs −K∇Ψ: relative error {worst:.2e}"
+        );
+    }
+}
+
+#[test]
+fn normalised_dynamic_robots_cruise_arrive_and_never_gain_energy() {
+    let map = annulus();
+    let goal = C64::new(-0.5, 0.3);
+    let (v, r) = (0.5, 0.05);
+    // Starts with the goal in plain sight (the segment to the goal is free), so the shortest
+    // path is the segment and the ideal time is its length / v.
+    let starts = [
+        C64::new(-0.5, -0.6),
+        C64::new(0.2, 0.8),
+        C64::new(-0.9, 0.0),
+    ];
+    for kind in [FunctionKind::KoditschekRimon, FunctionKind::Harmonic] {
+        let nav = PulledBack::with_function(&map, goal, kind, 6).unwrap();
+        for &x in &starts {
+            let seg_free = (0..=200).all(|i| {
+                let p = x + (goal - x) * (i as f64 / 200.0);
+                map.locate(p) == Location::Inside
+            });
+            assert!(seg_free, "test setup: {x} does not see the goal");
+            let law = Dynamic::new(1.0, 1.0, 0.0)
+                .unwrap()
+                .with_speed(SpeedProfile::new(v, r).unwrap());
+            let sim = Simulator::new(&nav, law, SimParams::default()).unwrap();
+            let rec = sim.run(x).unwrap();
+            let label = format!("{kind} from {x}");
+            assert!(
+                rec.reached_goal(),
+                "{label}: {:?} at t {}",
+                rec.stop,
+                rec.final_time
+            );
+            assert!(rec.overall_min_clearance() > 0.0, "{label}");
+            let e0 = rec.samples[0].lyapunov;
+            for w in rec.samples.windows(2) {
+                assert!(
+                    w[1].lyapunov <= w[0].lyapunov + 1e-10 * e0,
+                    "{label}: energy rose from {} to {} at t = {}",
+                    w[0].lyapunov,
+                    w[1].lyapunov,
+                    w[1].t
+                );
+            }
+            let top = rec.samples.iter().fold(0.0f64, |a, s| a.max(s.v.norm()));
+            let ideal = (x - goal).norm() / v;
+            let near = rec
+                .samples
+                .iter()
+                .find(|s| (s.x - goal).norm() <= r)
+                .map_or(f64::NAN, |s| s.t);
+            eprintln!(
+                "{label}: t {:.3} (within r at {near:.3}), ideal {ideal:.3}, top speed {top:.3}, {} samples",
+                rec.final_time,
+                rec.samples.len()
+            );
+            assert!(
+                top <= 1.2 * v && top >= 0.8 * v,
+                "{label}: top speed {top} for a cruise speed {v}"
+            );
+            // Cruise at v to within r of the goal, then a critically damped stop at the rate
+            // v/r (from r to 1e-6: about 14 r/v).
+            assert!(
+                near <= 1.25 * ideal,
+                "{label}: within r of the goal at t = {near} for an ideal {ideal}"
+            );
+            assert!(
+                rec.final_time - near <= 20.0 * r / v,
+                "{label}: the stop took {} > 20 r/v",
+                rec.final_time - near
+            );
+        }
+    }
 }

@@ -127,6 +127,7 @@ fn annulus_green_function_and_saddle_are_exact() {
         let exact = dg_annulus(w, b, rho);
         worst_d = worst_d.max((h.green_derivative(w) - exact).norm() / exact.norm().max(1.0));
     }
+    eprintln!("exact: annulus |Δg| {worst:.1e} |ΔΦ′| {worst_d:.1e}");
     assert!(
         worst < 1e-12 && worst_d < 1e-12,
         "annulus: max |Δg| {worst:.2e}, |ΔΦ′| {worst_d:.2e}"
@@ -138,10 +139,15 @@ fn annulus_green_function_and_saddle_are_exact() {
     // The exact saddle: ∂g_A/∂x = Re Φ′ = 0 on the negative axis. (NAVIGATION-NOTES prints
     // −0.547723638479, 1.7e-7 off; −0.547723808989836 by mpmath. Its g is right.)
     let exact = bisect(|x| dg_annulus(C64::new(x, 0.0), b, rho).re, -0.56, -0.54);
+    assert!(
+        (exact + 0.547723808989836).abs() < 1e-12,
+        "the exact annulus saddle is at {exact:.15}, not −0.547723808989836"
+    );
     let (ds, dg) = (
         (s - C64::new(exact, 0.0)).norm(),
         (h.green(s) - 0.001101265654).abs(),
     );
+    eprintln!("exact: annulus saddle |Δw| {ds:.1e} |Δg| {dg:.1e}");
     assert!(
         ds < 1e-12 && dg < 1e-12,
         "saddle {s}: |Δw| {ds:.2e}, |Δg| {dg:.2e}"
@@ -179,10 +185,15 @@ fn eccentric_annulus_green_function_saddle_and_harmonic_measure() {
     let s = report.saddles[0].w;
     // NAVIGATION-NOTES prints x = 0.760049854785 (7.5e-8 off; mpmath: 0.760049779910228).
     let exact = bisect(|x| dg(C64::new(x, 0.0)).re, 0.7, 0.8);
+    assert!(
+        (exact - 0.760049779910228).abs() < 1e-12,
+        "the exact eccentric-annulus saddle is at {exact:.15}, not 0.760049779910228"
+    );
     let (ds, dg) = (
         (s - C64::new(exact, 0.0)).norm(),
         (h.green(s) - 0.001204947466).abs(),
     );
+    eprintln!("exact: eccentric saddle |Δx| {ds:.1e} |Δg| {dg:.1e}");
     assert!(
         ds < 1e-12 && dg < 1e-12,
         "saddle {s}: |Δx| {ds:.2e}, |Δg| {dg:.2e}"
@@ -382,4 +393,51 @@ fn bad_goals_and_worlds_are_typed_errors() {
         inside_disk.phi == 1.0 && inside_disk.grad.re < 0.0,
         "{inside_disk:?}"
     );
+}
+
+#[test]
+fn truncated_queries_match_the_full_series() {
+    // eval sums only the series terms its radius bucket needs; jet sums every term. On the
+    // paper's first sphere world and on one with the office's tiny circle close to the outer
+    // one, the two agree to rounding everywhere, near the circles included.
+    let scene = support::shipped_scene("paper-fig2.toml");
+    let map = support::default_map(&scene);
+    let worlds = [
+        map.sphere_world().clone(),
+        world(&[(0.9045, -0.3987, 0.0096), (-0.0347, -0.5, 0.2742)]),
+    ];
+    for (i, w) in worlds.iter().enumerate() {
+        let h = HarmonicFunction::new(w, C64::new(0.05, 0.1)).unwrap();
+        let mut worst = (0.0f64, 0.0f64);
+        let mut count = 0;
+        let near = w.obstacles.iter().flat_map(|d| {
+            (0..400).map(move |j| {
+                let t = std::f64::consts::TAU * (j as f64 + 0.5) / 400.0;
+                d.center + (d.radius * (1.0 + 1e-3 * (1 + j % 7) as f64)) * C64::from_polar(1.0, t)
+            })
+        });
+        for q in points(800).chain(near).chain(
+            (0..400).map(|j| C64::from_polar(0.9995, std::f64::consts::TAU * j as f64 / 400.0)),
+        ) {
+            if h.min_clearance(q).1 <= 0.0 || (q - h.goal()).norm() < 1e-3 {
+                continue;
+            }
+            let (a, b) = (h.eval(q), h.jet(q));
+            worst.0 = worst.0.max((a.phi - b.phi).abs());
+            worst.1 = worst
+                .1
+                .max((a.grad - b.grad).norm() / b.grad.norm().max(1.0));
+            count += 1;
+        }
+        eprintln!(
+            "exact: world {i} truncated vs full series over {count} points: |Δφ| {:.1e} |Δ∇φ| {:.1e}",
+            worst.0, worst.1
+        );
+        assert!(
+            worst.0 < 1e-14 && worst.1 < 1e-13,
+            "world {i}: |Δφ| {:.2e}, |Δ∇φ|/max(|∇φ|, 1) {:.2e}",
+            worst.0,
+            worst.1
+        );
+    }
 }

@@ -78,6 +78,20 @@ fn law_and_function_keys_are_read() {
     );
     let scene = Scene::from_toml_str(&text, "test.toml").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(scene.robots[0].speed, Some(0.2));
+    // A dynamic robot: the normalised law (its default) takes a speed and damps by itself
+    // (damping 0 unless given); the plain law keeps the default damping.
+    let text = edited("damping = 3.2", "law = \"normalised\"\nspeed = 0.3");
+    let scene = Scene::from_toml_str(&text, "test.toml").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        (scene.robots[1].speed, scene.robots[1].damping),
+        (Some(0.3), 0.0)
+    );
+    let text = edited("damping = 3.2", "law = \"gradient\"");
+    let scene = Scene::from_toml_str(&text, "test.toml").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        (scene.robots[1].speed, scene.robots[1].damping),
+        (None, conav::scene::DEFAULT_DAMPING)
+    );
 }
 
 #[test]
@@ -87,13 +101,13 @@ fn the_base_scene_is_valid_and_gets_defaults() {
     let nav = scene.navigation.expect("navigation");
     assert_eq!(nav.k, conav::scene::DEFAULT_K);
     let (kin, dynamic) = (scene.robots[0], scene.robots[1]);
-    // A kinematic robot with no `law` drives speed-normalised at the default speed; the
-    // dynamic one keeps the plain law; the function is Koditschek–Rimon.
+    // Kinematic and dynamic robots with no `law` drive speed-normalised at the default speed;
+    // the function is Koditschek–Rimon.
     assert_eq!(
         (kin.gain, kin.speed),
         (1.0, Some(conav::scene::DEFAULT_SPEED))
     );
-    assert_eq!(dynamic.speed, None);
+    assert_eq!(dynamic.speed, Some(conav::scene::DEFAULT_SPEED));
     assert_eq!(
         nav.function,
         conav::navigation::FunctionKind::KoditschekRimon
@@ -258,8 +272,11 @@ fn out_of_range_values_are_rejected() {
             "robots[0].mass is only allowed for dynamic robots, but this robot is kinematic",
         ),
         (
-            ("damping = 3.2", "damping = 3.2\nspeed = 1"),
-            "robots[1].speed is only allowed for kinematic robots, but this robot is dynamic",
+            (
+                "damping = 3.2",
+                "damping = 3.2\nlaw = \"gradient\"\nspeed = 1",
+            ),
+            "robots[1].speed is set but law = \"gradient\" has no speed",
         ),
         (
             (
@@ -267,10 +284,6 @@ fn out_of_range_values_are_rejected() {
                 "start = [1.0, 0.6]\nlaw = \"gradient\"\nspeed = 0.5",
             ),
             "robots[0].speed is set but law = \"gradient\" has no speed",
-        ),
-        (
-            ("damping = 3.2", "damping = 3.2\nlaw = \"normalised\""),
-            "robots[1].law is only allowed for kinematic robots, but this robot is dynamic",
         ),
         (
             ("[navigation]\n", "[navigation]\nfunction = \"harmonik\"\n"),

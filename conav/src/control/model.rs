@@ -26,6 +26,30 @@
 //! goal and the linearisation there is ẋ ≈ −(v/r)/√(1 + η²) · (x − x_d), exponentially stable.
 //! Away from the goal the speed is ≈ v wherever |u| ≫ c r η, i.e. everywhere but a tiny
 //! neighbourhood of the saddles (where it must vanish).
+//!
+//! Speed normalisation of the dynamic law (its default in scene files). A force that is not a
+//! gradient would break the energy argument, so the normalised law keeps m ẍ = −∇(potential)
+//! − (damping) ẋ and chooses the potential and the damping:
+//!
+//! ```text
+//! m ẍ = −K Ψ′(φ̃) ∇φ̃ − λ(x) ẋ,      Ψ(φ) = ln((1 + δ)/(1 − φ + δ)),  Ψ′ = 1/(1 − φ + δ),
+//! K = gain · m (v/r)² / c,           (c = goal_curvature: the well K c |x − x_d|²/2 rings at v/r)
+//! λ(x) = λ₀ + K Ψ′ |∇φ̃| / v + 2√(K c m) exp(−d²/r²),
+//! E = K Ψ(φ̃) + ½ m |ẋ|²,            Ė = −λ |ẋ|² ≤ 0.
+//! ```
+//!
+//! Ψ is increasing, so E is the energy of a conservative force with non-negative damping:
+//! K Ψ(φ̃(t)) ≤ E(0) < K Ψ(1) for a start at rest in the free space, so φ̃ < 1 forever — the
+//! robot never touches a boundary — and by LaSalle it converges to a critical point of φ̃ (the
+//! same as φ̃'s: Ψ′ > 0), the goal from almost every start. Why Ψ: φ̃ is flat where it is close to
+//! 1 (Koditschek–Rimon away from the goal, φ_H in channels), but there ∇φ̃/(1 − φ̃) is not
+//! (for φ_H it is ≈ ∇g/g, of order 1/width in a channel; for Koditschek–Rimon it is the gradient
+//! of k ln γ − ln β), so the force is of a useful size everywhere. Why λ: along a gradient line
+//! the force K Ψ′|∇φ̃| and the damping K Ψ′|∇φ̃|/v · |ẋ| balance at |ẋ| = v — the robot cruises at
+//! the top speed v wherever it goes, like the kinematic normalised law; within about r of the
+//! goal the last term damps the well critically (rate v/r), so the robot stops there without
+//! ringing. λ₀ (the `damping` parameter, 0 by default in scene files for this law) adds
+//! ordinary damping. δ = [`DEFAULT_BARRIER_OFFSET`] keeps Ψ finite where φ̃ rounds to 1.
 
 use super::unicycle::Unicycle;
 use crate::C64;
@@ -35,6 +59,11 @@ pub const DEFAULT_GAIN: f64 = 1.0;
 
 /// Default floor η of [`SpeedProfile`]: full speed wherever |u| exceeds 1e-6 · c r.
 pub const DEFAULT_SPEED_FLOOR: f64 = 1e-6;
+
+/// δ of the normalised dynamic law's potential Ψ(φ) = ln((1 + δ)/(1 − φ + δ)): far below any
+/// 1 − φ̃ a robot meets (≥ 1e-6 on the shipped maps), far above the rounding of φ̃ near 1
+/// (1e-16), so Ψ(1) = ln(1/δ) ≈ 20.7 and the force stays finite.
+pub const DEFAULT_BARRIER_OFFSET: f64 = 1e-9;
 
 /// An invalid controller parameter.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -146,12 +175,14 @@ impl Default for Kinematic {
     }
 }
 
-/// The dynamic robot m ẍ = u under the law of Proposition 5 with the dissipation −λ ẋ.
+/// The dynamic robot m ẍ = u under the law of Proposition 5 with the dissipation −λ ẋ,
+/// optionally speed-normalised (see the module documentation).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Dynamic {
     gain: f64,
     mass: f64,
     damping: f64,
+    speed: Option<SpeedProfile>,
 }
 
 impl Dynamic {
@@ -168,7 +199,19 @@ impl Dynamic {
             gain: positive("gain", gain)?,
             mass: positive("mass", mass)?,
             damping,
+            speed: None,
         })
+    }
+
+    /// The speed-normalised law: cruise at the profile's speed v, stop within about its
+    /// slow-down radius r of the goal (module documentation); the damping λ is then added.
+    pub fn with_speed(mut self, profile: SpeedProfile) -> Self {
+        self.speed = Some(profile);
+        self
+    }
+
+    pub fn speed_profile(&self) -> Option<SpeedProfile> {
+        self.speed
     }
 
     pub fn gain(&self) -> f64 {
@@ -183,9 +226,59 @@ impl Dynamic {
         self.damping
     }
 
-    /// The energy K φ̃ + ½ m |v|², the Lyapunov function of Proposition 5.
-    pub fn energy(&self, phi: f64, velocity: C64) -> f64 {
-        self.gain * phi + 0.5 * self.mass * velocity.norm_sqr()
+    /// The stiffness K of the potential: the gain for the plain law, gain · m (v/r)² / c for
+    /// the normalised one (`goal_curvature` c: the Hessian of φ̃ at the goal is c I).
+    #[inline]
+    pub fn stiffness(&self, goal_curvature: f64) -> f64 {
+        match self.speed {
+            None => self.gain,
+            Some(p) => {
+                let rate = p.speed / p.slowdown_radius;
+                self.gain * self.mass * rate * rate / goal_curvature
+            }
+        }
+    }
+
+    /// The potential: φ̃ for the plain law, Ψ(φ̃) for the normalised one.
+    #[inline]
+    pub fn potential(&self, phi: f64) -> f64 {
+        match self.speed {
+            None => phi,
+            Some(_) => {
+                let delta = DEFAULT_BARRIER_OFFSET;
+                ((1.0 + delta) / (1.0 - phi + delta)).ln()
+            }
+        }
+    }
+
+    /// The energy K·potential(φ̃) + ½ m |v|², the law's Lyapunov function (Proposition 5 for
+    /// the plain law: K φ̃ + ½ m |v|²).
+    pub fn energy(&self, goal_curvature: f64, phi: f64, velocity: C64) -> f64 {
+        self.stiffness(goal_curvature) * self.potential(phi) + 0.5 * self.mass * velocity.norm_sqr()
+    }
+
+    /// The force at φ̃ = `phi`, ∇φ̃ = `grad`, velocity `velocity`, `distance` from the goal,
+    /// for a navigation function whose Hessian at the goal is `goal_curvature` times I.
+    #[inline]
+    pub fn force(
+        &self,
+        goal_curvature: f64,
+        distance: f64,
+        phi: f64,
+        grad: C64,
+        velocity: C64,
+    ) -> C64 {
+        match self.speed {
+            None => -self.gain * grad - self.damping * velocity,
+            Some(p) => {
+                let k = self.stiffness(goal_curvature);
+                let pull = grad / (1.0 - phi + DEFAULT_BARRIER_OFFSET);
+                let x = distance / p.slowdown_radius;
+                let well = 2.0 * (k * goal_curvature * self.mass).sqrt() * (-x * x).exp();
+                let lambda = self.damping + k * pull.norm() / p.speed + well;
+                -k * pull - lambda * velocity
+            }
+        }
     }
 }
 

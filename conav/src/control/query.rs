@@ -60,8 +60,8 @@ impl Kinematic {
 }
 
 impl Dynamic {
-    /// The force u = −K ∇φ̃(x) − λ v at position x, velocity v: one evaluation of T.
-    /// The acceleration is u / m.
+    /// The force u at position x, velocity v (u = −K ∇φ̃(x) − λ v for the plain law, see
+    /// [`Dynamic::force`]): one evaluation of T. The acceleration is u / m.
     #[inline]
     pub fn query<T: Transformation + ?Sized>(
         &self,
@@ -75,7 +75,13 @@ impl Dynamic {
             phi: p.phi,
             grad_w: p.grad_w,
             grad_z: p.grad_z,
-            u: -self.gain() * p.grad_z - self.damping() * v,
+            u: self.force(
+                nav.goal_curvature(),
+                (x - nav.goal()).norm(),
+                p.phi,
+                p.grad_z,
+                v,
+            ),
         })
     }
 }

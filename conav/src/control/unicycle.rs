@@ -284,6 +284,19 @@ impl<'f, F: SteeringField + ?Sized> UnicycleLaw<'f, F> {
     /// current speed, see [`UnicycleLaw::command`]). One evaluation of T, T′, T″.
     #[inline]
     pub fn law(&self, pose: Pose) -> Result<UnicycleCommand, EvalError> {
+        self.law_moving(pose, None)
+    }
+
+    /// [`UnicycleLaw::law`] for a robot whose forward speed is `measured` (with an acceleration
+    /// limit v is a state, not the law's): the heading feed-forward θ̇_d = v·κ then uses the
+    /// speed the robot really has, so the heading error still obeys ė = −k e whenever |ω| is
+    /// within its limit, whatever v lags behind.
+    #[inline]
+    pub fn law_moving(
+        &self,
+        pose: Pose,
+        measured: Option<f64>,
+    ) -> Result<UnicycleCommand, EvalError> {
         let u = &self.unicycle;
         let offset = pose.position - self.goal;
         let rho = offset.norm();
@@ -323,7 +336,24 @@ impl<'f, F: SteeringField + ?Sized> UnicycleLaw<'f, F> {
             let v = u.max_speed * sigma * if u.reverse { c } else { c.max(0.0) };
             let dir = C64::from_polar(1.0, pose.heading);
             let turning = (jet.hessian.apply(dir) / g).im;
-            (v, -u.heading_gain * steer + v * turning)
+            match measured {
+                None => (v, -u.heading_gain * steer + v * turning),
+                // v then only sets the target speed; the turn rate is clipped alone (scaling
+                // it with v would also scale the feed-forward of a speed the robot keeps).
+                Some(speed) => {
+                    let s = self.scale(v, -u.heading_gain * steer + v * turning);
+                    let omega = -u.heading_gain * steer + speed * turning;
+                    let limit = u.max_turn_rate;
+                    let cmd = UnicycleCommand {
+                        v: v * s,
+                        omega: omega.clamp(-limit, limit),
+                        phi: jet.phi,
+                        lyapunov: jet.phi,
+                        phase: Phase::Descent,
+                    };
+                    return Ok(cmd);
+                }
+            }
         };
         let (v, omega) = self.scaled(v, omega);
         Ok(UnicycleCommand {
@@ -340,10 +370,10 @@ impl<'f, F: SteeringField + ?Sized> UnicycleLaw<'f, F> {
     /// robot's loop. Allocation-free.
     #[inline]
     pub fn command(&self, pose: Pose, speed: f64, dt: f64) -> Result<UnicycleCommand, EvalError> {
-        let mut c = self.law(pose)?;
+        let limited = self.unicycle.max_acceleration.is_some() && dt.is_finite() && dt > 0.0;
+        let mut c = self.law_moving(pose, limited.then_some(speed))?;
         if let Some(a) = self.unicycle.max_acceleration
-            && dt.is_finite()
-            && dt > 0.0
+            && limited
         {
             c.v = c.v.clamp(speed - a * dt, speed + a * dt);
             c.v = c.v.clamp(-self.unicycle.max_speed, self.unicycle.max_speed);
@@ -390,10 +420,16 @@ impl<'f, F: SteeringField + ?Sized> UnicycleLaw<'f, F> {
     /// v and ω scaled by one factor so that |v| ≤ max_speed and |ω| ≤ max_turn_rate.
     #[inline]
     fn scaled(&self, v: f64, omega: f64) -> (f64, f64) {
-        let u = &self.unicycle;
-        let s = 1.0f64
-            .min(u.max_speed / v.abs())
-            .min(u.max_turn_rate / omega.abs());
+        let s = self.scale(v, omega);
         (v * s, omega * s)
+    }
+
+    /// The common factor s ≤ 1 of [`Self::scaled`].
+    #[inline]
+    fn scale(&self, v: f64, omega: f64) -> f64 {
+        let u = &self.unicycle;
+        1.0f64
+            .min(u.max_speed / v.abs())
+            .min(u.max_turn_rate / omega.abs())
     }
 }

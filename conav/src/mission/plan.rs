@@ -222,7 +222,15 @@ fn controller(
                     .into(),
             }
         }
-        RobotModel::Dynamic => Dynamic::new(robot.gain, robot.mass, robot.damping)?.into(),
+        RobotModel::Dynamic => {
+            let law = Dynamic::new(robot.gain, robot.mass, robot.damping)?;
+            match robot.speed {
+                None => law.into(),
+                Some(speed) => law
+                    .with_speed(SpeedProfile::new(speed, slowdown_radius)?)
+                    .into(),
+            }
+        }
         RobotModel::Unicycle => {
             let spec = robot.unicycle.ok_or(control::ControlError {
                 name: "unicycle",

@@ -43,15 +43,98 @@ use crate::C64;
 use faer::Mat;
 use faer::linalg::solvers::{PartialPivLu, Solve};
 
+/// Upper ends of the radius buckets of [`Series`] (as |z|²): a query at |z|² in bucket j sums
+/// the terms bucket j needs. The last bucket (|z| ≥ 0.995, and anything outside) sums them all.
+const BUCKETS_SQ: [f64; 15] = [
+    1.0 / 256.0,
+    1.0 / 64.0,
+    1.0 / 16.0,
+    0.125,
+    0.25,
+    0.36,
+    0.5,
+    0.64,
+    0.75,
+    0.85,
+    0.92,
+    0.96,
+    0.98,
+    0.99,
+    f64::INFINITY,
+];
+
+/// A series term is dropped at a query when the whole tail after it, value plus derivative with
+/// respect to w (bounded over the query's bucket), is below this: the query then differs from
+/// the full sum by less than 1e-16 in h and in h′ (the exact-case tests ask for 1e-12).
+pub const TAIL_TOLERANCE: f64 = 1e-16;
+
+/// Σ_{n≥1} coefs[n−1] zⁿ with, per radius bucket, how many leading terms a query there needs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Series {
+    pub coefs: Vec<C64>,
+    /// lens[j]: the terms needed for |z|² ≤ BUCKETS_SQ[j].
+    lens: [usize; BUCKETS_SQ.len()],
+}
+
+impl Series {
+    /// The series with its bucket table; `slope(ρ)` bounds |dz/dw| where |z| ≤ ρ (the
+    /// derivative of the n-th term is n cₙ zⁿ⁻¹ dz/dw).
+    fn new(coefs: Vec<C64>, slope: impl Fn(f64) -> f64) -> Series {
+        let mut lens = [coefs.len(); BUCKETS_SQ.len()];
+        for (len, &r2) in lens.iter_mut().zip(&BUCKETS_SQ) {
+            if !r2.is_finite() {
+                break;
+            }
+            let rho = r2.sqrt();
+            let jac = slope(rho);
+            // The tail after n terms, from the end: t_m = |c_m| (ρᵐ + m ρᵐ⁻¹ J).
+            let mut tail = 0.0;
+            let mut n = coefs.len();
+            while n > 0 {
+                let m = n as f64;
+                let power = rho.powi(n as i32 - 1);
+                let t = coefs[n - 1].norm() * power * (rho + m * jac);
+                if tail + t > TAIL_TOLERANCE {
+                    break;
+                }
+                tail += t;
+                n -= 1;
+            }
+            *len = n;
+        }
+        Series { coefs, lens }
+    }
+
+    /// The leading terms a query at |z|² = `r2` needs.
+    #[inline]
+    pub fn at(&self, r2: f64) -> &[C64] {
+        let j = BUCKETS_SQ
+            .iter()
+            .position(|&b| r2 <= b)
+            .unwrap_or(BUCKETS_SQ.len() - 1);
+        &self.coefs[..self.lens[j]]
+    }
+
+    /// Number of terms kept.
+    pub fn len(&self) -> usize {
+        self.coefs.len()
+    }
+
+    /// Whether no term is kept.
+    pub fn is_empty(&self) -> bool {
+        self.coefs.is_empty()
+    }
+}
+
 /// The Laurent series of one obstacle circle: Σ coefs[n−1] ζⁿ with ζ = radius / (w − center),
 /// minus its reflection in the unit circle.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CircleSeries {
     pub center: C64,
     pub radius: f64,
-    pub coefs: Vec<C64>,
+    pub coefs: Series,
     /// The conjugate coefficients ᾱ, for the reflection Σ ᾱₙ Zⁿ, Z = r w/(1 − c̄ w).
-    pub mirror: Vec<C64>,
+    pub mirror: Series,
 }
 
 /// The per-goal coefficients of h (see the module documentation).
@@ -60,7 +143,7 @@ pub struct GreenCoefficients {
     /// The constant c.
     pub constant: f64,
     /// βₙ, n = 1.., trailing negligible terms dropped.
-    pub outer: Vec<C64>,
+    pub outer: Series,
     /// a′ₖ, the logarithmic coefficients (one per obstacle).
     pub logs: Vec<f64>,
     /// αₖₙ per obstacle, trailing negligible terms dropped.
@@ -192,16 +275,23 @@ impl GreenBasis {
         };
         let coefficients = GreenCoefficients {
             constant: x[(0, 0)],
-            outer: series(0),
+            // |dw/dw| = 1.
+            outer: Series::new(series(0), |_| 1.0),
             logs: (0..self.centers.len())
                 .map(|k| x[((k + 1) * per, 0)])
                 .collect(),
             obstacles: (0..self.centers.len())
-                .map(|k| CircleSeries {
-                    center: self.centers[k],
-                    radius: self.radii[k],
-                    coefs: series((k + 1) * per),
-                    mirror: series((k + 1) * per).iter().map(|c| c.conj()).collect(),
+                .map(|k| {
+                    let (c, r) = (self.centers[k], self.radii[k]);
+                    let alpha = series((k + 1) * per);
+                    let conj = alpha.iter().map(|a| a.conj()).collect();
+                    CircleSeries {
+                        center: c,
+                        radius: r,
+                        // dζ/dw = −ζ²/r; dZ/dw = r/(1 − c̄w)² with |1 − c̄w| ≥ 1 − |c| on |w| ≤ 1.
+                        coefs: Series::new(alpha, |rho| rho * rho / r),
+                        mirror: Series::new(conj, |_| r / ((1.0 - c.norm()) * (1.0 - c.norm()))),
+                    }
                 })
                 .collect(),
         };
@@ -216,15 +306,15 @@ impl GreenBasis {
 impl GreenCoefficients {
     /// h(w).
     pub fn value(&self, w: C64) -> f64 {
-        let mut h = self.constant + (w * horner(&self.outer, w)).re;
+        let mut h = self.constant + (w * horner(&self.outer.coefs, w)).re;
         for (s, &a) in self.obstacles.iter().zip(&self.logs) {
             let d = w - s.center;
             let mirror = 1.0 - s.center.conj() * w;
             let zeta = s.radius / d;
             let big_z = s.radius * w / mirror;
             h += 0.5 * a * (d.norm_sqr() / mirror.norm_sqr()).ln()
-                + (zeta * horner(&s.coefs, zeta)).re
-                - (big_z * horner(&s.mirror, big_z)).re;
+                + (zeta * horner(&s.coefs.coefs, zeta)).re
+                - (big_z * horner(&s.mirror.coefs, big_z)).re;
         }
         h
     }
@@ -232,7 +322,7 @@ impl GreenCoefficients {
     /// h(w) and the complex derivative h′(w) of its complex potential (∇h = conj(h′)).
     #[inline]
     pub fn value_d1(&self, w: C64) -> (f64, C64) {
-        let (p, dp) = horner_d1(&self.outer, w);
+        let (p, dp) = horner_d1(self.outer.at(w.norm_sqr()), w);
         let mut h = self.constant + p.re;
         let mut dh = dp;
         for (s, &a) in self.obstacles.iter().zip(&self.logs) {
@@ -242,8 +332,8 @@ impl GreenCoefficients {
             let mirror = 1.0 - s.center.conj() * w;
             let minv = mirror.inv();
             let big_z = s.radius * w * minv;
-            let (p, dp) = horner_d1(cut(&s.coefs, zeta), zeta);
-            let (q, dq) = horner_d1(cut(&s.mirror, big_z), big_z);
+            let (p, dp) = horner_d1(s.coefs.at(zeta.norm_sqr()), zeta);
+            let (q, dq) = horner_d1(s.mirror.at(big_z.norm_sqr()), big_z);
             h += 0.5 * a * (d.norm_sqr() * minv.norm_sqr()).ln() + p.re - q.re;
             // dζ/dw = −ζ/d, dZ/dw = r/(1 − c̄w)², d log(1 − c̄w)/dw = −c̄/(1 − c̄w).
             dh += a * (inv + s.center.conj() * minv)
@@ -255,7 +345,7 @@ impl GreenCoefficients {
 
     /// h(w), h′(w) and h″(w).
     pub fn value_d2(&self, w: C64) -> (f64, C64, C64) {
-        let (p, dp, ddp) = horner_d2(&self.outer, w);
+        let (p, dp, ddp) = horner_d2(&self.outer.coefs, w);
         let mut h = self.constant + p.re;
         let mut dh = dp;
         let mut ddh = ddp;
@@ -267,8 +357,8 @@ impl GreenCoefficients {
             let mirror = 1.0 - cb * w;
             let minv = mirror.inv();
             let big_z = s.radius * w * minv;
-            let (p, dp, ddp) = horner_d2(&s.coefs, zeta);
-            let (q, dq, ddq) = horner_d2(&s.mirror, big_z);
+            let (p, dp, ddp) = horner_d2(&s.coefs.coefs, zeta);
+            let (q, dq, ddq) = horner_d2(&s.mirror.coefs, big_z);
             h += 0.5 * a * (d.norm_sqr() * minv.norm_sqr()).ln() + p.re - q.re;
             let dz = -zeta * inv; // dζ/dw
             let ddz = -2.0 * dz * inv; // d²ζ/dw² = 2ζ/d²
@@ -290,24 +380,6 @@ impl GreenCoefficients {
                 .map(|s| 2 * s.coefs.len())
                 .sum::<usize>()
     }
-}
-
-/// The leading terms of a series that matter at z: coefficients are at most ~1, so terms past
-/// |z|ⁿ < 5e-17 are dropped (18 terms for |z| < 1/8, 27 for 1/4, 54 for 1/2) — the query
-/// evaluates far fewer terms away from a circle than on it.
-#[inline]
-fn cut(coefs: &[C64], z: C64) -> &[C64] {
-    let r2 = z.norm_sqr();
-    let n = if r2 < 1.0 / 64.0 {
-        18
-    } else if r2 < 1.0 / 16.0 {
-        27
-    } else if r2 < 0.25 {
-        54
-    } else {
-        coefs.len()
-    };
-    &coefs[..n.min(coefs.len())]
 }
 
 /// Σ_{n≥1} coefs[n−1] ζ^{n−1}.

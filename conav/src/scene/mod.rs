@@ -49,9 +49,9 @@
 //! start = [1.0, 0.6]
 //! gain = 1.0            # K, default 1
 //! mass = 1.0            # m, dynamic only, default 1
-//! damping = 3.2         # λ ≥ 0, dynamic only, default 1
-//! speed = 0.5           # kinematic only, default 0.5: speed-normalised law at this speed
-//! law = "gradient"      # or "normalised" (kinematic default); "gradient" = the paper's law
+//! damping = 3.2         # λ ≥ 0, dynamic only, default 1 (law "gradient"), 0 (added, "normalised")
+//! speed = 0.5           # kinematic and dynamic, default 0.5: speed-normalised law at this speed
+//! law = "gradient"      # or "normalised" (the default); "gradient" = the paper's law
 //!
 //! [[robots]]            # a differential-drive robot
 //! model = "unicycle"

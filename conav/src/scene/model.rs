@@ -31,7 +31,8 @@ pub const DEFAULT_K: f64 = 6.0;
 pub const DEFAULT_GAIN: f64 = 1.0;
 /// Default robot mass m (dynamic robots).
 pub const DEFAULT_MASS: f64 = 1.0;
-/// Default damping λ (dynamic robots); the paper's examples use 3.2 and 5.
+/// Default damping λ (dynamic robots on the plain law; the normalised law damps by itself and
+/// adds `damping`, default 0); the paper's examples use 3.2 and 5.
 pub const DEFAULT_DAMPING: f64 = 1.0;
 /// Default simulated time limit.
 pub const DEFAULT_T_MAX: f64 = 200.0;
@@ -116,9 +117,9 @@ pub struct RobotSpec {
     pub mass: f64,
     /// The damping λ ≥ 0 (dynamic robots; [`DEFAULT_DAMPING`] and unused for kinematic ones).
     pub damping: f64,
-    /// Kinematic robots only: drive with the speed-normalised law at this speed > 0 (workspace
-    /// units per time unit). `None` is the paper's plain gradient law. In a scene file the
-    /// default for a kinematic robot is `law = "normalised"` at [`DEFAULT_SPEED`];
+    /// Kinematic and dynamic robots: drive with the speed-normalised law at this speed > 0
+    /// (workspace units per time unit). `None` is the paper's plain gradient law. In a scene
+    /// file the default for both is `law = "normalised"` at [`DEFAULT_SPEED`];
     /// `law = "gradient"` asks for the plain law.
     pub speed: Option<f64>,
     /// Unicycle robots: heading, limits, direction and final heading (`None` otherwise).
@@ -401,7 +402,13 @@ fn to_robot(
     };
     only_for("mass", robot.mass, RobotModel::Dynamic)?;
     only_for("damping", robot.damping, RobotModel::Dynamic)?;
-    only_for("speed", robot.speed, RobotModel::Kinematic)?;
+    if robot.speed.is_some() && model == RobotModel::Unicycle {
+        return Err(SceneProblem::NotForModel {
+            field: field("speed"),
+            allowed: "kinematic and dynamic",
+            model: model.name(),
+        });
+    }
     let law_field = field("law");
     let speed = match (robot.law, model) {
         (Some(_), RobotModel::Unicycle) => {
@@ -411,20 +418,13 @@ fn to_robot(
                 model: model.name(),
             });
         }
-        (Some(LawName::Normalised), RobotModel::Dynamic) => {
-            return Err(SceneProblem::NotForModel {
-                field: law_field,
-                allowed: RobotModel::Kinematic.name(),
-                model: model.name(),
-            });
-        }
         (Some(LawName::Gradient), _) if robot.speed.is_some() => {
             return Err(SceneProblem::SpeedWithGradientLaw {
                 field: field("speed"),
             });
         }
-        (Some(LawName::Gradient), _) | (None, RobotModel::Dynamic | RobotModel::Unicycle) => None,
-        (None | Some(LawName::Normalised), RobotModel::Kinematic) => {
+        (Some(LawName::Gradient), _) | (None, RobotModel::Unicycle) => None,
+        (None | Some(LawName::Normalised), RobotModel::Kinematic | RobotModel::Dynamic) => {
             Some(robot.speed.unwrap_or(DEFAULT_SPEED))
         }
     };
@@ -468,7 +468,11 @@ fn to_robot(
         }),
         _ => None,
     };
-    let damping = robot.damping.unwrap_or(DEFAULT_DAMPING);
+    // The normalised dynamic law damps by itself; `damping` then adds to it.
+    let damping = robot.damping.unwrap_or(match (model, speed) {
+        (RobotModel::Dynamic, Some(_)) => 0.0,
+        _ => DEFAULT_DAMPING,
+    });
     finite(&field("damping"), damping)?;
     in_range(&field("damping"), damping, damping >= 0.0, "must be ≥ 0")?;
     Ok(RobotSpec {

@@ -73,7 +73,13 @@ impl<'n, 'a, T: Transformation + ?Sized> Simulator<'n, 'a, T> {
                 }
                 drive(k, self.nav, &self.params, start, observer)
             }
-            RobotModel::Dynamic(d) => drive(d, self.nav, &self.params, start, observer),
+            RobotModel::Dynamic(d) => {
+                let model = DynamicRun {
+                    law: *d,
+                    goal_curvature: self.nav.goal_curvature(),
+                };
+                drive(&model, self.nav, &self.params, start, observer)
+            }
             RobotModel::Unicycle(_) => Err(SimError::NeedsPose),
         }
     }
@@ -158,8 +164,9 @@ impl<T: Transformation + ?Sized> Model<2> for UnicycleRun<'_, '_, T> {
             position: y[0],
             heading: y[1].re,
         };
-        let c = self.law.law(pose)?;
         let u = self.law.unicycle();
+        let measured = u.max_acceleration().map(|_| y[1].im);
+        let c = self.law.law_moving(pose, measured)?;
         let (v, dv) = match u.max_acceleration() {
             None => (c.v, 0.0),
             Some(a) => {
@@ -261,7 +268,13 @@ impl Model<1> for Kinematic {
     }
 }
 
-impl Model<2> for Dynamic {
+/// A dynamic law with the goal curvature its energy needs.
+struct DynamicRun {
+    law: Dynamic,
+    goal_curvature: f64,
+}
+
+impl Model<2> for DynamicRun {
     fn state(&self, start: Start) -> [C64; 2] {
         [start.position, start.velocity]
     }
@@ -277,11 +290,11 @@ impl Model<2> for Dynamic {
         nav: &PulledBack<'_, T>,
         y: &[C64; 2],
     ) -> Result<([C64; 2], f64), EvalError> {
-        let q = self.query(nav, y[0], y[1])?;
-        Ok(([y[1], q.u / self.mass()], q.phi))
+        let q = self.law.query(nav, y[0], y[1])?;
+        Ok(([y[1], q.u / self.law.mass()], q.phi))
     }
     fn lyapunov(&self, phi: f64, y: &[C64; 2]) -> f64 {
-        self.energy(phi, y[1])
+        self.law.energy(self.goal_curvature, phi, y[1])
     }
     fn arrived(&self, y: &[C64; 2], goal: C64, params: &SimParams) -> bool {
         (y[0] - goal).norm() <= params.goal_tolerance && y[1].norm() <= params.velocity_tolerance
