@@ -328,3 +328,57 @@ fn bad_limits_are_named() {
         .is_err()
     );
 }
+
+#[test]
+fn with_an_acceleration_limit_phi_never_rises_either() {
+    // With max_acceleration, v is a state that lags the law. The heading feed-forward uses that
+    // measured speed (ė = −k e while |ω| is within its limit), the slow-down radius is at least
+    // v_max²/a and the speed at most √(2 a d), so v cos e stays ≥ 0: φ̃ never rises
+    // (check_run), from headings all round, down to a = 0.1 ≪ v_max ω_max = 1. (With the first
+    // two alone, a = 0.1 let φ̃ rise by up to 9e-4 within 0.06 of the goal.)
+    let map = EccentricAnnulus::new(0.3, 0.4);
+    let nav = annulus_nav(&map);
+    let mut worst_rise = 0.0f64;
+    let mut runs = 0;
+    for a in [0.1, 0.5, 3.0] {
+        for reverse in [false, true] {
+            let u = Unicycle::new(0.5, 2.0)
+                .unwrap()
+                .reversing(reverse)
+                .with_max_acceleration(a)
+                .unwrap();
+            let sim = Simulator::new(&nav, u, SimParams::default()).unwrap();
+            for (x, heading) in [
+                (C64::new(0.85, 0.01), 0.0),
+                (C64::new(0.85, 0.01), 2.0),
+                (C64::new(0.2, -0.8), 1.0),
+                (C64::new(-0.1, 0.8), -2.5),
+                (C64::new(0.55, 0.6), 0.7),
+                (C64::from_polar(0.998, 2.0), 2.0),
+            ] {
+                let label = format!("a {a}, reverse {reverse}, from {x} θ {heading}");
+                let record = sim
+                    .run_pose(
+                        Pose {
+                            position: x,
+                            heading,
+                        },
+                        0.0,
+                    )
+                    .unwrap();
+                assert!(
+                    record.reached_goal(),
+                    "{label}: {:?} at t {}",
+                    record.stop,
+                    record.final_time
+                );
+                for w in record.samples.windows(2) {
+                    worst_rise = worst_rise.max(w[1].lyapunov - w[0].lyapunov);
+                }
+                check_run(&record, &u, &label);
+                runs += 1;
+            }
+        }
+    }
+    eprintln!("acceleration-limited unicycles: {runs} runs, largest rise of φ̃ {worst_rise:.1e}");
+}

@@ -17,6 +17,18 @@
 //! a change of time along the same path, so φ̇ ≤ 0 and ė = −s k e are kept — unlike clipping ω
 //! alone, which would let the heading error grow while the robot keeps moving.
 //!
+//! Acceleration limit |v̇| ≤ a. v is then a state that lags the law, and φ̇ = −v|∇φ̃| cos e ≤ 0
+//! needs v cos e ≥ 0 with the v the robot has. The law keeps that in three ways: the heading
+//! feed-forward θ̇_d = v κ uses the measured v, so ė = −k e still holds while |ω| is within its
+//! limit (|e| never grows, so cos e > 0 once the robot moves, starting from rest); the slow-down
+//! radius is at least v_max²/a, so the target v_max σ cos e falls at most at the rate a near the
+//! goal; and the target is at most √(2 a d) (d = |x − x_d|), a speed from which the robot can
+//! still stop at the goal. What is proved: the limits, and φ̇ ≤ 0 whenever v cos e ≥ 0. What is
+//! measured (`tests/control_unicycle.rs`): v cos e ≥ 0 held on every run tried — 36 runs, a from
+//! 0.1 to 3 with v_max ω_max = 1, all headings, forward-only and reversing — φ̃ never rose. The
+//! turn-rate limit clips ω alone here (v cannot be scaled at once); where the field turns
+//! faster than ω_max allows, |e| could grow, and nothing bounds that in general.
+//!
 //! Final heading. Inside an obstacle-free ball of radius R around the goal (R ≤ half the goal's
 //! clearance) the law hands over to the polar-coordinate pose controller of Aicardi, Casalino,
 //! Bicchi and Balestrino (IEEE RAM 2(1), 1995): in the goal's frame (final heading along +x),
@@ -331,7 +343,13 @@ impl<'f, F: SteeringField + ?Sized> UnicycleLaw<'f, F> {
             } else {
                 e
             };
-            let sigma = rho / (rho * rho + u.slowdown_radius * u.slowdown_radius).sqrt();
+            // With an acceleration limit the slow-down starts far enough out that σ's target
+            // falls at most at the rate a (dσ/dt ≤ v/r ≤ v_max/r): r ≥ v_max²/a.
+            let r = match (measured, u.max_acceleration) {
+                (Some(_), Some(a)) => u.slowdown_radius.max(u.max_speed * u.max_speed / a),
+                _ => u.slowdown_radius,
+            };
+            let sigma = rho / (rho * rho + r * r).sqrt();
             let c = e.cos();
             let v = u.max_speed * sigma * if u.reverse { c } else { c.max(0.0) };
             let dir = C64::from_polar(1.0, pose.heading);
@@ -344,8 +362,12 @@ impl<'f, F: SteeringField + ?Sized> UnicycleLaw<'f, F> {
                     let s = self.scale(v, -u.heading_gain * steer + v * turning);
                     let omega = -u.heading_gain * steer + speed * turning;
                     let limit = u.max_turn_rate;
+                    // Braking distance: a robot at √(2 a d) can still stop at the goal, and
+                    // this cap falls at most at the rate a as d falls at most at the rate v.
+                    let a = u.max_acceleration.unwrap_or(f64::INFINITY);
+                    let cap = (2.0 * a * rho).sqrt();
                     let cmd = UnicycleCommand {
-                        v: v * s,
+                        v: (v * s).clamp(-cap, cap),
                         omega: omega.clamp(-limit, limit),
                         phi: jet.phi,
                         lyapunov: jet.phi,
