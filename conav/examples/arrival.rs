@@ -1,5 +1,7 @@
 //! Measures whether robots given only `model` and `start` arrive: every robot of every shipped
-//! scene and of a 12 m × 10 m grid map, with both navigation functions, under the default law.
+//! scene and of a 12 m × 10 m grid map, and each kinematic start again as a dynamic robot, with
+//! both navigation functions, under the default laws (on the grid maps also the dynamic
+//! robots of the paper's plain law, for comparison; the medians are of the default laws).
 //! Prints one row per run (function, law, outcome, time, path length vs shortest, closest
 //! approach), the medians, the harmonic set-up time per goal on paper-fig2, and writes
 //! `paper-fig2-levels.png`: Koditschek–Rimon (k = 6) and harmonic level sets side by side.
@@ -51,11 +53,28 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             &mut |_| {},
         )?;
         eprintln!("{name}: map in {:.1} s", started.elapsed().as_secs_f64());
-        let robots: Vec<RobotSpec> = scene
+        // Every robot as the scene gives it, but with only `model` and `start`; then each
+        // kinematic start once more as a dynamic robot (default law), and on the grid maps once
+        // as a dynamic robot on the paper's plain law (the old default) for comparison.
+        let mut robots: Vec<RobotSpec> = scene
             .robots
             .iter()
             .map(|r| defaults(r.model, r.start))
             .collect();
+        let kinematic: Vec<C64> = scene
+            .robots
+            .iter()
+            .filter(|r| r.model == RobotModel::Kinematic)
+            .map(|r| r.start)
+            .collect();
+        robots.extend(kinematic.iter().map(|&x| defaults(RobotModel::Dynamic, x)));
+        if scene.occupancy.is_some() {
+            robots.extend(kinematic.iter().map(|&x| RobotSpec {
+                speed: None,
+                damping: DEFAULT_DAMPING,
+                ..defaults(RobotModel::Dynamic, x)
+            }));
+        }
         for function in [FunctionKind::KoditschekRimon, FunctionKind::Harmonic] {
             let mut nav = scene.navigation.ok_or("no [navigation]")?;
             nav.function = function;
@@ -100,10 +119,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     f(p.length_ratio),
                     s.min_clearance
                 );
-                if !s.verified() {
+                if !s.verified() && run.robot.speed.is_some() {
+                    eprintln!(
+                        "{name}: robots[{}] ({}, {function}) not verified: reached {}, clearance {:.3e}, V {:?}",
+                        run.index,
+                        run.robot.model.name(),
+                        s.reached_goal,
+                        s.min_clearance,
+                        s.lyapunov
+                    );
                     failures += 1;
                 }
-                if let (Some(t), Some(l)) = (p.time_ratio, p.length_ratio) {
+                if let (Some(t), Some(l)) = (p.time_ratio, p.length_ratio)
+                    && run.robot.speed.is_some()
+                {
                     ratios.push((function, t, l));
                 }
             }
@@ -121,7 +150,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .map(|r| r.2)
             .collect();
         println!(
-            "{function}: {} arrived runs, median time/ideal {:.3} (max {:.3}), median length/shortest {:.3} (max {:.3})",
+            "{function}, default laws: {} arrived runs, median time/ideal {:.3} (max {:.3}), median length/shortest {:.3} (max {:.3})",
             t.len(),
             median(&mut t),
             t.last().copied().unwrap_or(f64::NAN),
@@ -129,7 +158,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             l.last().copied().unwrap_or(f64::NAN)
         );
     }
-    println!("runs not verified (arrived, clear, V non-increasing): {failures}");
+    println!("default-law runs not verified (arrived, clear, V non-increasing): {failures}");
 
     // Harmonic set-up per goal on paper-fig2 and the level-set figure.
     let (_, fig2) = &scenes[0];

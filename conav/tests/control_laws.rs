@@ -240,10 +240,18 @@ fn invalid_parameters_name_the_field() {
     );
 }
 
-/// Ψ(φ̃(z)) = ln((1 + δ)/(1 − φ̃ + δ)) by the navigation function's value alone.
+/// Ψ(φ̃(z)) = ln((1 + δ)/(1 − φ̃ + δ)), with 1 − φ̃ computed without cancellation (checked
+/// against 1 − φ̃ where that has all its digits).
 fn potential(nav: &PulledBack<'_, EccentricAnnulus>, z: C64) -> f64 {
-    let phi = nav.value(z).unwrap();
-    ((1.0 + DEFAULT_BARRIER_OFFSET) / (1.0 - phi + DEFAULT_BARRIER_OFFSET)).ln()
+    let (value, complement) = nav.eval_complement(z).unwrap();
+    if value.phi < 0.5 {
+        assert!(
+            (complement - (1.0 - value.phi)).abs() <= 4e-16,
+            "1 − φ̃ = {complement} vs {} at {z}",
+            1.0 - value.phi
+        );
+    }
+    ((1.0 + DEFAULT_BARRIER_OFFSET) / (complement + DEFAULT_BARRIER_OFFSET)).ln()
 }
 
 #[test]

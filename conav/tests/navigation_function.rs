@@ -4,7 +4,7 @@
 use conav::C64;
 use conav::navigation::testing::IdentityMap;
 use conav::navigation::{NavigationError, NavigationFunction, ObstacleDefect};
-use conav::transform::{BoundaryRole, Transformation};
+use conav::transform::{BoundaryRole, Disk, SphereWorld, Transformation};
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
 fn three_disks() -> IdentityMap {
@@ -233,4 +233,37 @@ fn rejects_bad_input() {
         "{err:?}"
     );
     println!("{err}");
+}
+
+#[test]
+fn the_complement_keeps_its_digits_where_phi_rounds_near_one() {
+    // 1 − φ against 40-digit values (mpmath, from the formula φ = γ/(γᵏ + β)^{1/k}) at points
+    // 1e-4 and 1e-7 from a boundary, where 1 − φ from φ keeps only 9 or 10 digits. (At 1e-7
+    // the factor |q − c|² − r² of β itself is rounded to 2e-10 relative: the tolerance.)
+    let world = SphereWorld {
+        obstacles: vec![Disk {
+            center: C64::new(0.3, 0.0),
+            radius: 0.2,
+        }],
+    };
+    let f = NavigationFunction::new(&world, C64::new(-0.5, 0.3), 6).unwrap();
+    for (q, exact, tol) in [
+        (C64::new(0.9999, 0.0), 9.140568721181464e-8, 1e-11),
+        (C64::new(0.3, 0.2000001), 7.690381869798574e-8, 2e-10),
+    ] {
+        let (value, complement) = f.eval_complement(q);
+        let err = (complement - exact).abs() / exact;
+        assert!(
+            err < tol,
+            "1 − φ at {q}: {complement:e} vs {exact:e} ({err:.1e})"
+        );
+        let naive = (1.0 - value.phi - exact).abs() / exact;
+        assert!(
+            naive > 2.0 * tol,
+            "the test point is too easy: 1 − φ is off by {naive:.1e}"
+        );
+    }
+    // Where φ is small the complement is 1 − φ itself.
+    let (value, complement) = f.eval_complement(C64::new(-0.45, 0.25));
+    assert_eq!(complement, 1.0 - value.phi);
 }

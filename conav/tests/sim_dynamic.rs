@@ -44,7 +44,10 @@ fn check_arrival<T: Transformation + ?Sized>(map: &T, robot: &Dynamic, r: &RunRe
     );
     for s in &r.samples {
         assert_eq!(map.locate(s.x), Location::Inside, "{what}: sample {s:?}");
-        let e = robot.energy(s.phi, s.v);
+        // The plain law's energy K φ̃ + ½ m |v|² (the goal curvature and 1 − φ̃ are the
+        // normalised law's).
+        assert!(robot.speed_profile().is_none(), "{what}: a plain-law test");
+        let e = robot.energy(1.0, s.phi, 1.0 - s.phi, s.v);
         assert!(
             (e - s.lyapunov).abs() <= 1e-15 * e.max(1e-300),
             "{what}: energy {e} vs {}",

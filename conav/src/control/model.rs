@@ -239,32 +239,36 @@ impl Dynamic {
         }
     }
 
-    /// The potential: φ̃ for the plain law, Ψ(φ̃) for the normalised one.
+    /// The potential at φ̃ = `phi` with 1 − φ̃ = `complement` (computed without cancellation,
+    /// see [`crate::navigation::PulledBack::eval_complement`]): φ̃ for the plain law, Ψ(φ̃) =
+    /// ln((1 + δ)/(1 − φ̃ + δ)) for the normalised one.
     #[inline]
-    pub fn potential(&self, phi: f64) -> f64 {
+    pub fn potential(&self, phi: f64, complement: f64) -> f64 {
         match self.speed {
             None => phi,
             Some(_) => {
                 let delta = DEFAULT_BARRIER_OFFSET;
-                ((1.0 + delta) / (1.0 - phi + delta)).ln()
+                ((1.0 + delta) / (complement + delta)).ln()
             }
         }
     }
 
-    /// The energy K·potential(φ̃) + ½ m |v|², the law's Lyapunov function (Proposition 5 for
-    /// the plain law: K φ̃ + ½ m |v|²).
-    pub fn energy(&self, goal_curvature: f64, phi: f64, velocity: C64) -> f64 {
-        self.stiffness(goal_curvature) * self.potential(phi) + 0.5 * self.mass * velocity.norm_sqr()
+    /// The energy K·potential + ½ m |v|², the law's Lyapunov function (Proposition 5 for the
+    /// plain law: K φ̃ + ½ m |v|²).
+    pub fn energy(&self, goal_curvature: f64, phi: f64, complement: f64, velocity: C64) -> f64 {
+        self.stiffness(goal_curvature) * self.potential(phi, complement)
+            + 0.5 * self.mass * velocity.norm_sqr()
     }
 
-    /// The force at φ̃ = `phi`, ∇φ̃ = `grad`, velocity `velocity`, `distance` from the goal,
-    /// for a navigation function whose Hessian at the goal is `goal_curvature` times I.
+    /// The force at 1 − φ̃ = `complement`, ∇φ̃ = `grad`, velocity `velocity`, `distance` from
+    /// the goal, for a navigation function whose Hessian at the goal is `goal_curvature` times
+    /// I (the plain law uses `grad` and `velocity` only).
     #[inline]
     pub fn force(
         &self,
         goal_curvature: f64,
         distance: f64,
-        phi: f64,
+        complement: f64,
         grad: C64,
         velocity: C64,
     ) -> C64 {
@@ -272,7 +276,7 @@ impl Dynamic {
             None => -self.gain * grad - self.damping * velocity,
             Some(p) => {
                 let k = self.stiffness(goal_curvature);
-                let pull = grad / (1.0 - phi + DEFAULT_BARRIER_OFFSET);
+                let pull = grad / (complement + DEFAULT_BARRIER_OFFSET);
                 let x = distance / p.slowdown_radius;
                 let well = 2.0 * (k * goal_curvature * self.mass).sqrt() * (-x * x).exp();
                 let lambda = self.damping + k * pull.norm() / p.speed + well;

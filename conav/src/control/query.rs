@@ -18,6 +18,9 @@ pub struct ControlQuery {
     pub grad_w: C64,
     /// ∇φ̃(x) = conj(T′(x)) ∇φ(T(x)) (workspace).
     pub grad_z: C64,
+    /// 1 − φ̃(x): computed without cancellation by the normalised dynamic law (which divides
+    /// by it and whose energy is its logarithm), `1.0 - phi` otherwise.
+    pub complement: f64,
     /// The control input: the velocity ẋ (kinematic) or the force m ẍ (dynamic).
     pub u: C64,
 }
@@ -54,6 +57,7 @@ impl Kinematic {
             phi: p.phi,
             grad_w: p.grad_w,
             grad_z: p.grad_z,
+            complement: 1.0 - p.phi,
             u,
         }
     }
@@ -69,16 +73,23 @@ impl Dynamic {
         x: C64,
         v: C64,
     ) -> Result<ControlQuery, EvalError> {
-        let p = nav.eval(x)?;
+        let (p, complement) = match self.speed_profile() {
+            None => {
+                let p = nav.eval(x)?;
+                (p, 1.0 - p.phi)
+            }
+            Some(_) => nav.eval_complement(x)?,
+        };
         Ok(ControlQuery {
             map: p.map,
             phi: p.phi,
             grad_w: p.grad_w,
             grad_z: p.grad_z,
+            complement,
             u: self.force(
                 nav.goal_curvature(),
                 (x - nav.goal()).norm(),
-                p.phi,
+                complement,
                 p.grad_z,
                 v,
             ),

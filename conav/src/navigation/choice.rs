@@ -202,6 +202,12 @@ impl SphereFunction {
         both!(self, f => f.eval(q))
     }
 
+    /// φ, ∇φ and 1 − φ computed without cancellation (where φ is within ulps of 1).
+    #[inline]
+    pub fn eval_complement(&self, q: C64) -> (NavValue, f64) {
+        both!(self, f => f.eval_complement(q))
+    }
+
     /// φ, ∇φ and the Hessian.
     pub fn jet(&self, q: C64) -> NavJet {
         both!(self, f => f.jet(q))

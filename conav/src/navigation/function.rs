@@ -255,6 +255,30 @@ impl NavigationFunction {
     /// φ(q) and ∇φ(q): the hot path of every controller.
     #[inline]
     pub fn eval(&self, q: C64) -> NavValue {
+        self.eval_parts(q).0
+    }
+
+    /// φ(q), ∇φ(q) and 1 − φ(q) computed without cancellation: where β/s < 1/2 (φ > 2^{−1/k},
+    /// up to within ulps of 1: far from the goal on a large map 1 − φ can be 1e-9, where 1 − φ
+    /// from φ keeps 7 digits) as 1 − (1 − β/s)^{1/k} = −expm1(ln1p(−β/s)/k); elsewhere 1 − φ
+    /// has all its digits (and ln1p of a number near −1 would not).
+    #[inline]
+    pub fn eval_complement(&self, q: C64) -> (NavValue, f64) {
+        let (value, beta, s) = self.eval_parts(q);
+        let ratio = beta / s;
+        let complement = if beta <= 0.0 {
+            0.0
+        } else if ratio < 0.5 {
+            -((-ratio).ln_1p() / self.k as f64).exp_m1()
+        } else {
+            1.0 - value.phi
+        };
+        (value, complement)
+    }
+
+    /// φ, ∇φ, β and s = γᵏ + β.
+    #[inline(always)]
+    fn eval_parts(&self, q: C64) -> (NavValue, f64, f64) {
         // β and ∇β by the product rule, one factor at a time.
         let mut beta = (1.0 - q.norm_sqr()).max(0.0);
         let mut grad_beta = -2.0 * q;
@@ -272,7 +296,7 @@ impl NavigationFunction {
         // β = 0 only on or outside a boundary, where φ = γ/γ: make that exactly 1.
         let phi = if beta > 0.0 { gamma * a } else { 1.0 };
         let grad = (a / s) * (2.0 * beta * dq - (gamma / k) * grad_beta);
-        NavValue { phi, grad }
+        (NavValue { phi, grad }, beta, s)
     }
 
     /// φ(q), ∇φ(q) and the Hessian (analytic; meant for the open free space).

@@ -277,22 +277,40 @@ impl HarmonicFunction {
         if let Some(p) = self.clamp(q) {
             return NavValue {
                 phi: 1.0,
-                grad: self.eval_free(p).grad,
+                grad: self.eval_free(p).0.grad,
             };
         }
-        self.eval_free(q)
+        self.eval_free(q).0
     }
 
+    /// φ_H(q), ∇φ_H(q) and 1 − φ_H(q) = −expm1(−2g) computed without cancellation (0 on and
+    /// outside the boundaries).
     #[inline]
-    fn eval_free(&self, q: C64) -> NavValue {
+    pub fn eval_complement(&self, q: C64) -> (NavValue, f64) {
+        if let Some(p) = self.clamp(q) {
+            let value = NavValue {
+                phi: 1.0,
+                grad: self.eval_free(p).0.grad,
+            };
+            return (value, 0.0);
+        }
+        let (value, h, r2) = self.eval_free(q);
+        // −2g = ln|w − w₀|² − 2H (−∞ at the goal, where the complement is 1).
+        (value, -(r2.ln() - 2.0 * h).exp_m1())
+    }
+
+    /// φ_H, ∇φ_H, H and |w − w₀|² at a free point.
+    #[inline]
+    fn eval_free(&self, q: C64) -> (NavValue, f64, f64) {
         let (h, dh) = self.regular(q);
         let d = q - self.goal;
         let psi = (-2.0 * h).exp();
         let r2 = d.norm_sqr();
-        NavValue {
+        let value = NavValue {
             phi: r2 * psi,
             grad: 2.0 * psi * (d - r2 * dh.conj()),
-        }
+        };
+        (value, h, r2)
     }
 
     /// φ_H, ∇φ_H and the Hessian (φ = qψ, q = |w − w₀|², ψ = e^{−2H}):

@@ -136,6 +136,20 @@ impl<'a, T: Transformation + ?Sized> PulledBack<'a, T> {
         }
     }
 
+    /// [`Self::eval`] and 1 − φ̃(z) computed without cancellation (for laws that divide by it).
+    #[inline]
+    pub fn eval_complement(&self, z: C64) -> Result<(PulledValue, f64), EvalError> {
+        let map = self.map.eval(z)?;
+        let (NavValue { phi, grad }, complement) = self.nav.eval_complement(map.w);
+        let value = PulledValue {
+            map,
+            phi,
+            grad_w: grad,
+            grad_z: map.dw.conj() * grad,
+        };
+        Ok((value, complement))
+    }
+
     /// φ̃(z) alone.
     pub fn value(&self, z: C64) -> Result<f64, EvalError> {
         Ok(self.nav.value(self.map.eval(z)?.w))

@@ -159,7 +159,7 @@ impl<T: Transformation + ?Sized> Model<2> for UnicycleRun<'_, '_, T> {
         &self,
         _: &PulledBack<'_, U>,
         y: &[C64; 2],
-    ) -> Result<([C64; 2], f64), EvalError> {
+    ) -> Result<([C64; 2], Level), EvalError> {
         let pose = Pose {
             position: y[0],
             heading: y[1].re,
@@ -180,15 +180,15 @@ impl<T: Transformation + ?Sized> Model<2> for UnicycleRun<'_, '_, T> {
                 v * C64::from_polar(1.0, pose.heading),
                 C64::new(c.omega, dv),
             ],
-            c.phi,
+            Level::of(c.phi),
         ))
     }
-    fn lyapunov(&self, phi: f64, y: &[C64; 2]) -> f64 {
+    fn lyapunov(&self, level: Level, y: &[C64; 2]) -> f64 {
         match self.law.handover() {
             Some(ho) if (y[0] - self.law.goal()).norm() <= ho.radius => {
                 ho.level * ((y[0] - self.law.goal()).norm() / ho.radius).powi(2)
             }
-            _ => phi,
+            _ => level.phi,
         }
     }
     fn arrived(&self, y: &[C64; 2], _: C64, params: &SimParams) -> bool {
@@ -215,18 +215,35 @@ impl<T: Transformation + ?Sized> Model<2> for UnicycleRun<'_, '_, T> {
     }
 }
 
+/// φ̃ and 1 − φ̃ at a state.
+#[derive(Clone, Copy, Debug)]
+struct Level {
+    phi: f64,
+    complement: f64,
+}
+
+impl Level {
+    fn of(phi: f64) -> Level {
+        Level {
+            phi,
+            complement: 1.0 - phi,
+        }
+    }
+}
+
 /// A robot model as a first-order system y′ = f(y) with N complex components.
 trait Model<const N: usize> {
     fn state(&self, start: Start) -> [C64; N];
     fn position(y: &[C64; N]) -> C64;
     fn velocity(y: &[C64; N], f: &[C64; N]) -> C64;
-    /// f(y) and φ̃ at the position.
+    /// f(y), φ̃ and 1 − φ̃ at the position (the complement is exact only where a law needs it,
+    /// [`Dynamic`]'s normalised law; `1 − φ̃` otherwise).
     fn rhs<T: Transformation + ?Sized>(
         &self,
         nav: &PulledBack<'_, T>,
         y: &[C64; N],
-    ) -> Result<([C64; N], f64), EvalError>;
-    fn lyapunov(&self, phi: f64, y: &[C64; N]) -> f64;
+    ) -> Result<([C64; N], Level), EvalError>;
+    fn lyapunov(&self, level: Level, y: &[C64; N]) -> f64;
     fn arrived(&self, y: &[C64; N], goal: C64, params: &SimParams) -> bool;
     /// Whether a flat Lyapunov function means the robot is stuck: always for the kinematic
     /// model (V̇ = −sK|∇φ̃|²); for the dynamic one only at rest (V̇ = −λ|ẋ|² says nothing
@@ -253,12 +270,12 @@ impl Model<1> for Kinematic {
         &self,
         nav: &PulledBack<'_, T>,
         y: &[C64; 1],
-    ) -> Result<([C64; 1], f64), EvalError> {
+    ) -> Result<([C64; 1], Level), EvalError> {
         let q = self.query(nav, y[0])?;
-        Ok(([q.u], q.phi))
+        Ok(([q.u], Level::of(q.phi)))
     }
-    fn lyapunov(&self, phi: f64, _: &[C64; 1]) -> f64 {
-        phi
+    fn lyapunov(&self, level: Level, _: &[C64; 1]) -> f64 {
+        level.phi
     }
     fn arrived(&self, y: &[C64; 1], goal: C64, params: &SimParams) -> bool {
         (y[0] - goal).norm() <= params.goal_tolerance
@@ -289,12 +306,17 @@ impl Model<2> for DynamicRun {
         &self,
         nav: &PulledBack<'_, T>,
         y: &[C64; 2],
-    ) -> Result<([C64; 2], f64), EvalError> {
+    ) -> Result<([C64; 2], Level), EvalError> {
         let q = self.law.query(nav, y[0], y[1])?;
-        Ok(([y[1], q.u / self.law.mass()], q.phi))
+        let level = Level {
+            phi: q.phi,
+            complement: q.complement,
+        };
+        Ok(([y[1], q.u / self.law.mass()], level))
     }
-    fn lyapunov(&self, phi: f64, y: &[C64; 2]) -> f64 {
-        self.law.energy(self.goal_curvature, phi, y[1])
+    fn lyapunov(&self, level: Level, y: &[C64; 2]) -> f64 {
+        self.law
+            .energy(self.goal_curvature, level.phi, level.complement, y[1])
     }
     fn arrived(&self, y: &[C64; 2], goal: C64, params: &SimParams) -> bool {
         (y[0] - goal).norm() <= params.goal_tolerance && y[1].norm() <= params.velocity_tolerance
@@ -350,8 +372,8 @@ fn drive<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
         return Err(SimError::NotFinite { t: 0.0, x: x0 });
     }
     let mut evaluations = 1;
-    let (mut f, mut phi) = model.rhs(nav, &y).map_err(SimError::StartEval)?;
-    if !is_finite(&f) || !phi.is_finite() {
+    let (mut f, mut level) = model.rhs(nav, &y).map_err(SimError::StartEval)?;
+    if !is_finite(&f) || !level.phi.is_finite() {
         return Err(SimError::NotFinite { t: 0.0, x: x0 });
     }
     let mut clear = Vec::new();
@@ -375,12 +397,12 @@ fn drive<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
     let mut clear_now = clear.iter().copied().fold(f64::INFINITY, f64::min);
 
     let mut t = 0.0;
-    let v0 = model.lyapunov(phi, &y);
+    let v0 = model.lyapunov(level, &y);
     let mut samples = vec![Sample {
         t,
         x: x0,
         v: M::velocity(&y, &f),
-        phi,
+        phi: level.phi,
         lyapunov: v0,
     }];
     let mut poses: Vec<PoseSample> = model.pose(&y, &f).into_iter().collect();
@@ -427,7 +449,7 @@ fn drive<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
 
         let x_n = M::position(&y);
         let radius = params.clearance_fraction * clear_now;
-        let mut stage = |s: &[C64; N]| -> Result<([C64; N], f64), StageFailure> {
+        let mut stage = |s: &[C64; N]| -> Result<([C64; N], Level), StageFailure> {
             let x = M::position(s);
             if !is_finite(s) {
                 return Err(StageFailure::NotFinite(x));
@@ -440,11 +462,11 @@ fn drive<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
                 return Err(StageFailure::Unsafe);
             }
             evaluations += 1;
-            let (d, phi) = model.rhs(nav, s).map_err(|_| StageFailure::Unsafe)?;
-            if !is_finite(&d) || !phi.is_finite() {
+            let (d, level) = model.rhs(nav, s).map_err(|_| StageFailure::Unsafe)?;
+            if !is_finite(&d) || !level.phi.is_finite() {
                 return Err(StageFailure::NotFinite(x));
             }
-            Ok((d, phi))
+            Ok((d, level))
         };
         let trial = match dopri::step(&mut stage, &y, &f, h, tol) {
             Ok(trial) => trial,
@@ -477,7 +499,7 @@ fn drive<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
         t += h;
         y = trial.y;
         f = trial.f;
-        phi = trial.aux;
+        level = trial.aux;
         let x = M::position(&y);
         map.clearances(x, &mut clear);
         for (i, (&c, m)) in clear.iter().zip(min_clear.iter_mut()).enumerate() {
@@ -492,12 +514,12 @@ fn drive<const N: usize, M: Model<N>, T: Transformation + ?Sized>(
             *m = m.min(c);
         }
         clear_now = clear.iter().copied().fold(f64::INFINITY, f64::min);
-        let lyapunov = model.lyapunov(phi, &y);
+        let lyapunov = model.lyapunov(level, &y);
         samples.push(Sample {
             t,
             x,
             v: M::velocity(&y, &f),
-            phi,
+            phi: level.phi,
             lyapunov,
         });
         poses.extend(model.pose(&y, &f));
