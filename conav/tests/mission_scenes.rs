@@ -222,3 +222,43 @@ fn speed_normalised_robots_keep_the_paths_and_arrive_sooner() {
         );
     }
 }
+
+#[test]
+fn dynamic_robots_given_only_model_and_start_arrive_in_reasonable_time() {
+    // paper-fig4's start as a dynamic robot written the obvious way (`model = "dynamic"`,
+    // `start`): the default, speed-normalised law, for both navigation functions. Measured
+    // (examples/arrival.rs): time / (shortest / speed) 2.18 (K-R) and 2.35 (harmonic), the
+    // stop within the slow-down radius included; path / shortest 1.13 and 1.31.
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenes/paper-fig4.toml"
+    ))
+    .unwrap();
+    let plain = text.split("[[robots]]").next().unwrap().to_string()
+        + "[[robots]]\nmodel = \"dynamic\"\nstart = [-1.0, 0.1]\n";
+    for function in ["koditschek-rimon", "harmonic"] {
+        let text = plain.replacen(
+            "[navigation]\n",
+            &format!("[navigation]\nfunction = \"{function}\"\n"),
+            1,
+        );
+        let scene = Scene::from_toml_str(&text, "fig4-dynamic.toml").unwrap();
+        let robot = scene.robots[0];
+        assert_eq!(
+            (robot.speed, robot.damping),
+            (Some(conav::scene::DEFAULT_SPEED), 0.0),
+            "the default dynamic law"
+        );
+        let map = build(&scene);
+        let mission = Mission::from_scene(&map, &scene).unwrap();
+        let run = mission.run_robot(0).unwrap();
+        let what = format!("{function}: {}", describe(&run));
+        assert!(run.summary.verified(), "{what}");
+        let p = mission.path_report(&run);
+        let (time, length) = (p.time_ratio.unwrap(), p.length_ratio.unwrap());
+        assert!(
+            time < 2.6 && length < 1.35,
+            "{what}: time / ideal {time:.3}, length / shortest {length:.3}"
+        );
+    }
+}

@@ -169,7 +169,7 @@ impl Verdict {
                 round_up(self.suggested_t_max())
             ),
             Ending::FlatField => match (robot.model, robot.speed) {
-                (RobotModel::Kinematic, None) => format!(
+                (RobotModel::Kinematic | RobotModel::Dynamic, None) => format!(
                     "drive {entry} with the speed-normalised law: remove its `law = \"gradient\"` \
                      (the default law moves at 0.5 however flat φ∘T is; `speed` sets another), \
                      or raise `t_max` in [simulation] (now {}) to about {}",

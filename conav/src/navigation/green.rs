@@ -391,17 +391,32 @@ fn horner(coefs: &[C64], z: C64) -> C64 {
         .fold(C64::new(0.0, 0.0), |acc, &c| acc * z + c)
 }
 
-/// P(z) = Σ_{n≥1} coefs[n−1] zⁿ and P′(z).
+/// P(z) = Σ_{n≥1} coefs[n−1] zⁿ and P′(z), by two interleaved Horner chains in u = z².
+///
+/// A single Horner chain is latency-bound (each step waits for the previous complex multiply,
+/// ~8 cycles); splitting Q(z) = Σ coefs[n] zⁿ into its even and odd parts A(u) + z B(u) gives
+/// two independent chains of half the length, so the query's series cost about half as much.
 #[inline]
 fn horner_d1(coefs: &[C64], z: C64) -> (C64, C64) {
-    let mut p = C64::new(0.0, 0.0);
-    let mut dp = C64::new(0.0, 0.0);
-    for &c in coefs.iter().rev() {
-        dp = dp * z + p;
-        p = p * z + c;
+    let u = z * z;
+    let zero = C64::new(0.0, 0.0);
+    // Q(z) = A(u) + z B(u), A = Σ coefs[2j] uʲ, B = Σ coefs[2j+1] uʲ.
+    let (mut a, mut da, mut b, mut db) = (zero, zero, zero, zero);
+    let mut pairs = coefs.chunks_exact(2);
+    let odd = pairs.remainder().first().copied();
+    if let Some(c) = odd {
+        a = c;
     }
-    // Now p = Σ c_n z^{n−1} =: Q(z), dp = Q′(z); P = zQ, P′ = Q + zQ′.
-    (z * p, p + z * dp)
+    for pair in pairs.by_ref().rev() {
+        da = da * u + a;
+        a = a * u + pair[0];
+        db = db * u + b;
+        b = b * u + pair[1];
+    }
+    // Q = A + zB, Q′ = 2z A′ + B + 2z² B′; P = zQ, P′ = Q + zQ′.
+    let q = a + z * b;
+    let dq = 2.0 * z * da + b + 2.0 * u * db;
+    (z * q, q + z * dq)
 }
 
 /// P(z), P′(z), P″(z) for P as in [`horner_d1`].
