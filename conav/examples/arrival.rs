@@ -188,7 +188,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let per_goal = started.elapsed().as_secs_f64() / (reps * goals.len()) as f64;
     let h = nav.sphere_function().harmonic().ok_or("not harmonic")?;
     println!(
-        "paper-fig2 harmonic: first build (factor + solve) {:.2} ms, per goal change {:.3} ms, N = {} terms per circle, {} series terms per query, residual {:.1e}, harmonic measures {:?}",
+        "paper-fig2 harmonic: first build (factor + solve) {:.2} ms, per goal change {:.3} ms, N = {} terms per circle, {} series terms kept (the most a query sums), residual {:.1e}, harmonic measures {:?}",
         first * 1e3,
         per_goal * 1e3,
         h.terms(),

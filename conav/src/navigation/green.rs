@@ -371,7 +371,8 @@ impl GreenCoefficients {
         (h, dh, ddh)
     }
 
-    /// Total number of series terms kept (the cost of one evaluation).
+    /// Total number of series terms kept: what a query next to every circle sums (queries
+    /// elsewhere sum only the terms their radius buckets need).
     pub fn term_count(&self) -> usize {
         self.outer.len()
             + self

@@ -171,7 +171,8 @@ impl HarmonicFunction {
         self.basis.terms()
     }
 
-    /// Series terms evaluated per query (after dropping negligible tails).
+    /// Series terms kept after dropping negligible tails: the most a query sums (one next to
+    /// every circle); elsewhere a query sums only what its radius buckets need.
     pub fn term_count(&self) -> usize {
         self.coefs.term_count()
     }
