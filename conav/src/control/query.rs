@@ -18,6 +18,9 @@ pub struct ControlQuery {
     pub grad_w: C64,
     /// ∇φ̃(x) = conj(T′(x)) ∇φ(T(x)) (workspace).
     pub grad_z: C64,
+    /// 1 − φ̃(x): computed without cancellation by the normalised dynamic law (which divides
+    /// by it and whose energy is its logarithm), `1.0 - phi` otherwise.
+    pub complement: f64,
     /// The control input: the velocity ẋ (kinematic) or the force m ẍ (dynamic).
     pub u: C64,
 }
@@ -54,14 +57,15 @@ impl Kinematic {
             phi: p.phi,
             grad_w: p.grad_w,
             grad_z: p.grad_z,
+            complement: 1.0 - p.phi,
             u,
         }
     }
 }
 
 impl Dynamic {
-    /// The force u = −K ∇φ̃(x) − λ v at position x, velocity v: one evaluation of T.
-    /// The acceleration is u / m.
+    /// The force u at position x, velocity v (u = −K ∇φ̃(x) − λ v for the plain law, see
+    /// [`Dynamic::force`]): one evaluation of T. The acceleration is u / m.
     #[inline]
     pub fn query<T: Transformation + ?Sized>(
         &self,
@@ -69,13 +73,26 @@ impl Dynamic {
         x: C64,
         v: C64,
     ) -> Result<ControlQuery, EvalError> {
-        let p = nav.eval(x)?;
+        let (p, complement) = match self.speed_profile() {
+            None => {
+                let p = nav.eval(x)?;
+                (p, 1.0 - p.phi)
+            }
+            Some(_) => nav.eval_complement(x)?,
+        };
         Ok(ControlQuery {
             map: p.map,
             phi: p.phi,
             grad_w: p.grad_w,
             grad_z: p.grad_z,
-            u: -self.gain() * p.grad_z - self.damping() * v,
+            complement,
+            u: self.force(
+                nav.goal_curvature(),
+                (x - nav.goal()).norm(),
+                complement,
+                p.grad_z,
+                v,
+            ),
         })
     }
 }

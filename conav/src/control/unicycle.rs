@@ -17,6 +17,18 @@
 //! a change of time along the same path, so φ̇ ≤ 0 and ė = −s k e are kept — unlike clipping ω
 //! alone, which would let the heading error grow while the robot keeps moving.
 //!
+//! Acceleration limit |v̇| ≤ a. v is then a state that lags the law, and φ̇ = −v|∇φ̃| cos e ≤ 0
+//! needs v cos e ≥ 0 with the v the robot has. The law keeps that in three ways: the heading
+//! feed-forward θ̇_d = v κ uses the measured v, so ė = −k e still holds while |ω| is within its
+//! limit (|e| never grows, so cos e > 0 once the robot moves, starting from rest); the slow-down
+//! radius is at least v_max²/a, so the target v_max σ cos e falls at most at the rate a near the
+//! goal; and the target is at most √(2 a d) (d = |x − x_d|), a speed from which the robot can
+//! still stop at the goal. What is proved: the limits, and φ̇ ≤ 0 whenever v cos e ≥ 0. What is
+//! measured (`tests/control_unicycle.rs`): v cos e ≥ 0 held on every run tried — 36 runs, a from
+//! 0.1 to 3 with v_max ω_max = 1, all headings, forward-only and reversing — φ̃ never rose. The
+//! turn-rate limit clips ω alone here (v cannot be scaled at once); where the field turns
+//! faster than ω_max allows, |e| could grow, and nothing bounds that in general.
+//!
 //! Final heading. Inside an obstacle-free ball of radius R around the goal (R ≤ half the goal's
 //! clearance) the law hands over to the polar-coordinate pose controller of Aicardi, Casalino,
 //! Bicchi and Balestrino (IEEE RAM 2(1), 1995): in the goal's frame (final heading along +x),
@@ -284,6 +296,19 @@ impl<'f, F: SteeringField + ?Sized> UnicycleLaw<'f, F> {
     /// current speed, see [`UnicycleLaw::command`]). One evaluation of T, T′, T″.
     #[inline]
     pub fn law(&self, pose: Pose) -> Result<UnicycleCommand, EvalError> {
+        self.law_moving(pose, None)
+    }
+
+    /// [`UnicycleLaw::law`] for a robot whose forward speed is `measured` (with an acceleration
+    /// limit v is a state, not the law's): the heading feed-forward θ̇_d = v·κ then uses the
+    /// speed the robot really has, so the heading error still obeys ė = −k e whenever |ω| is
+    /// within its limit, whatever v lags behind.
+    #[inline]
+    pub fn law_moving(
+        &self,
+        pose: Pose,
+        measured: Option<f64>,
+    ) -> Result<UnicycleCommand, EvalError> {
         let u = &self.unicycle;
         let offset = pose.position - self.goal;
         let rho = offset.norm();
@@ -318,12 +343,39 @@ impl<'f, F: SteeringField + ?Sized> UnicycleLaw<'f, F> {
             } else {
                 e
             };
-            let sigma = rho / (rho * rho + u.slowdown_radius * u.slowdown_radius).sqrt();
+            // With an acceleration limit the slow-down starts far enough out that σ's target
+            // falls at most at the rate a (dσ/dt ≤ v/r ≤ v_max/r): r ≥ v_max²/a.
+            let r = match (measured, u.max_acceleration) {
+                (Some(_), Some(a)) => u.slowdown_radius.max(u.max_speed * u.max_speed / a),
+                _ => u.slowdown_radius,
+            };
+            let sigma = rho / (rho * rho + r * r).sqrt();
             let c = e.cos();
             let v = u.max_speed * sigma * if u.reverse { c } else { c.max(0.0) };
             let dir = C64::from_polar(1.0, pose.heading);
             let turning = (jet.hessian.apply(dir) / g).im;
-            (v, -u.heading_gain * steer + v * turning)
+            match measured {
+                None => (v, -u.heading_gain * steer + v * turning),
+                // v then only sets the target speed; the turn rate is clipped alone (scaling
+                // it with v would also scale the feed-forward of a speed the robot keeps).
+                Some(speed) => {
+                    let s = self.scale(v, -u.heading_gain * steer + v * turning);
+                    let omega = -u.heading_gain * steer + speed * turning;
+                    let limit = u.max_turn_rate;
+                    // Braking distance: a robot at √(2 a d) can still stop at the goal, and
+                    // this cap falls at most at the rate a as d falls at most at the rate v.
+                    let a = u.max_acceleration.unwrap_or(f64::INFINITY);
+                    let cap = (2.0 * a * rho).sqrt();
+                    let cmd = UnicycleCommand {
+                        v: (v * s).clamp(-cap, cap),
+                        omega: omega.clamp(-limit, limit),
+                        phi: jet.phi,
+                        lyapunov: jet.phi,
+                        phase: Phase::Descent,
+                    };
+                    return Ok(cmd);
+                }
+            }
         };
         let (v, omega) = self.scaled(v, omega);
         Ok(UnicycleCommand {
@@ -340,10 +392,10 @@ impl<'f, F: SteeringField + ?Sized> UnicycleLaw<'f, F> {
     /// robot's loop. Allocation-free.
     #[inline]
     pub fn command(&self, pose: Pose, speed: f64, dt: f64) -> Result<UnicycleCommand, EvalError> {
-        let mut c = self.law(pose)?;
+        let limited = self.unicycle.max_acceleration.is_some() && dt.is_finite() && dt > 0.0;
+        let mut c = self.law_moving(pose, limited.then_some(speed))?;
         if let Some(a) = self.unicycle.max_acceleration
-            && dt.is_finite()
-            && dt > 0.0
+            && limited
         {
             c.v = c.v.clamp(speed - a * dt, speed + a * dt);
             c.v = c.v.clamp(-self.unicycle.max_speed, self.unicycle.max_speed);
@@ -390,10 +442,16 @@ impl<'f, F: SteeringField + ?Sized> UnicycleLaw<'f, F> {
     /// v and ω scaled by one factor so that |v| ≤ max_speed and |ω| ≤ max_turn_rate.
     #[inline]
     fn scaled(&self, v: f64, omega: f64) -> (f64, f64) {
-        let u = &self.unicycle;
-        let s = 1.0f64
-            .min(u.max_speed / v.abs())
-            .min(u.max_turn_rate / omega.abs());
+        let s = self.scale(v, omega);
         (v * s, omega * s)
+    }
+
+    /// The common factor s ≤ 1 of [`Self::scaled`].
+    #[inline]
+    fn scale(&self, v: f64, omega: f64) -> f64 {
+        let u = &self.unicycle;
+        1.0f64
+            .min(u.max_speed / v.abs())
+            .min(u.max_turn_rate / omega.abs())
     }
 }
