@@ -53,14 +53,21 @@ fn office_figures_show_the_walls_name_the_obstacles_and_circle_tiny_disks() {
     };
     let fig = workspace_figure_on_grid(mission.navigation(), &runs, &params, grid).unwrap();
     let b = *fig.bounds();
-    let (lo, hi) = (
-        grid.from_grid(C64::new(0.0, 0.0)),
-        grid.from_grid(C64::new(grid.width() as f64, grid.height() as f64)),
-    );
+    // The range is the map's known part (free or occupied cells, a 4-cell margin) ...
+    let (lo, hi) = conav::figures::cells::known_extent(grid);
     for corner in [lo, hi] {
-        assert!(b.contains(corner), "grid corner {corner} outside {b:?}");
+        assert!(b.contains(corner), "known-extent corner {corner} outside {b:?}");
     }
-    // No headroom for a legend: the range is the grid's plus a 3 % margin on every side.
+    for row in 0..grid.height() {
+        for col in 0..grid.width() {
+            let cell = conav::occupancy::CellIndex::new(row, col);
+            if grid.cell(cell) == conav::occupancy::Cell::Occupied {
+                let c = grid.cell_center(cell);
+                assert!(b.contains(c), "occupied cell at {c} outside {b:?}");
+            }
+        }
+    }
+    // ... plus a 3 % margin on every side, no headroom for a legend.
     let pad = 0.03 * (hi - lo).re.max((hi - lo).im);
     let top_gap = b.y_max() - hi.im;
     assert!(
