@@ -7,6 +7,9 @@ use crate::C64;
 use crate::occupancy::{DistanceField, OccupancyGrid, remove_specks};
 use std::time::Instant;
 
+/// Rounds of cutting pieces whose maps failed in two.
+pub const MAX_SPLITS: usize = 3;
+
 /// Options of [`Atlas::build`].
 #[derive(Clone, Debug, Default)]
 pub struct AtlasParams {
@@ -41,15 +44,47 @@ impl Atlas {
         let mut cleaned = grid.clone();
         remove_specks(&mut cleaned, params.charts.grid.free_space.min_speck_cells);
         let field = DistanceField::compute(&cleaned);
-        let decomposition = decompose(&field, robot_radius, &params.decompose)?;
+        let mut decomposition = decompose(&field, robot_radius, &params.decompose)?;
         // One piece: the unmasked map, as today (grid_workspace removes the specks itself).
-        let source = if decomposition.pieces.len() == 1 {
-            grid
-        } else {
-            &cleaned
-        };
+        let single = decomposition.pieces.len() == 1;
+        let source = if single { grid } else { &cleaned };
+        let mut results: Vec<Option<Result<Chart, AtlasError>>> =
+            build_charts(source, &decomposition, &params.charts, None)
+                .into_iter()
+                .map(Some)
+                .collect();
+        // A piece whose map crowds past double precision (the engine failed, not the trace)
+        // is cut in two and its charts built again, up to MAX_SPLITS rounds.
+        for _ in 0..MAX_SPLITS {
+            let crowded: Vec<usize> = (0..results.len())
+                .filter(|&i| matches!(results[i], Some(Err(AtlasError::ChartMap { .. }))))
+                .collect();
+            if crowded.is_empty() || single {
+                break;
+            }
+            let mut rebuild = Vec::new();
+            for i in crowded {
+                let added = decomposition.split(&field, i);
+                if !added.is_empty() {
+                    rebuild.push(i);
+                    rebuild.extend(added);
+                }
+            }
+            if rebuild.is_empty() {
+                break;
+            }
+            results.resize_with(decomposition.pieces.len(), || None);
+            for (i, built) in rebuild.iter().zip(build_charts(
+                source,
+                &decomposition,
+                &params.charts,
+                Some(&rebuild),
+            )) {
+                results[*i] = Some(built);
+            }
+        }
         let (mut charts, mut failed) = (Vec::new(), Vec::new());
-        for built in build_charts(source, &decomposition, &params.charts) {
+        for built in results.into_iter().flatten() {
             match built {
                 Ok(chart) => charts.push(chart),
                 Err(error) => failed.push(error),

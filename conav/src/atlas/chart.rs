@@ -117,16 +117,21 @@ pub fn chart_grid(
     masked
 }
 
-/// Builds every chart of `decomposition` on `grid` (in parallel), each one's result in piece
-/// order.
+/// Builds the charts of `decomposition` on `grid` (in parallel) — every piece's, or those of
+/// `only` — each one's result in piece order (in the order of `only`).
 pub fn build_charts(
     grid: &OccupancyGrid,
     decomposition: &Decomposition,
     params: &ChartParams,
+    only: Option<&[usize]>,
 ) -> Vec<Result<Chart, AtlasError>> {
     let single = decomposition.pieces.len() == 1;
     let res = grid.resolution();
-    (0..decomposition.pieces.len())
+    let which: Vec<usize> = match only {
+        Some(list) => list.to_vec(),
+        None => (0..decomposition.pieces.len()).collect(),
+    };
+    which
         .into_par_iter()
         .map(|i| {
             let t0 = Instant::now();

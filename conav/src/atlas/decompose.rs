@@ -20,6 +20,11 @@
 //!    `max_aspect` is cut across its length into ⌈aspect / max_aspect⌉ bands of equal
 //!    geodesic distance from one end; each connected part of a band is a cell.
 //!
+//!
+//!    2b. **Crowded pieces** — after step 3, a piece whose crowding cost (below) exceeds
+//!    `cut_cost` (default [`DEFAULT_CUT_COST`]) is cut into bands of cost width `cut_cost`/2
+//!    from its peak: dead-end channels have no saddle for step 1 and may be short against
+//!    the basin they open into, yet crowd past double precision.
 //! 3. **Merging by the crowding estimate** — steps 1 and 2 propose cuts; a cut is kept only
 //!    where one chart across it would crowd. The estimate is Ahlfors' distortion bound for
 //!    strip-like domains: a conformal map shrinks by about exp(−π ∫ ds / w(s)) along a path
@@ -65,6 +70,9 @@ pub struct DecomposeParams {
     /// Adjacent pieces merge while the merged piece's crowding cost ∫ ds/(2c) stays at most
     /// this (step 3 of the module doc); 0 keeps every cut of steps 1–2.
     pub max_cost: f64,
+    /// Pieces whose crowding cost exceeds this are cut into bands of half this cost from their
+    /// peak (step 2b of the module doc: dead-end channels, which have no saddle to cut at).
+    pub cut_cost: f64,
     /// One chart for the whole connected free space when its harmonic crowding estimate
     /// ([`super::crowding`]) is at least this (step 4 of the module doc); above 1: never.
     pub min_single_crowding: f64,
@@ -75,6 +83,11 @@ pub struct DecomposeParams {
 /// of its own, while pieces split across a short channel rejoin. The path integral is
 /// pessimistic among pillars and furniture (it sees one path), hence step 4.
 pub const DEFAULT_MAX_COST: f64 = 1.6;
+
+/// Default [`DecomposeParams::cut_cost`]: e^{−π·5} ≈ 1.5e-7. Why: the charts that failed on
+/// the real maps (boundary images collapsed to 1e-16 apart in the first sweep) had costs 8–16;
+/// every chart of cost up to 4 built to 1e-13 (the hospital wing's corridor pieces).
+pub const DEFAULT_CUT_COST: f64 = 5.0;
 
 /// Default [`DecomposeParams::min_single_crowding`]. Why: measured (harmonic estimate) on the
 /// crowding family Ω_L rasterised at 2 cm: 7.5e-4 at L = 3 (one chart builds to 1e-13 and
@@ -95,6 +108,7 @@ impl Default for DecomposeParams {
             door_ratio: 0.3,
             max_aspect: 3.0,
             max_cost: DEFAULT_MAX_COST,
+            cut_cost: DEFAULT_CUT_COST,
             min_single_crowding: DEFAULT_MIN_SINGLE_CROWDING,
         }
     }
@@ -151,6 +165,80 @@ impl Decomposition {
     pub fn piece_at(&self, grid: &OccupancyGrid, p: C64) -> Option<usize> {
         let c = grid.cell_at(p)?;
         self.labels[c.row * grid.width() + c.col].map(|l| l as usize)
+    }
+}
+
+impl Decomposition {
+    /// Cuts piece `i` in two across its length (two bands of equal geodesic distance from one
+    /// end of its geodesic diameter; each connected part of the far band a new piece, appended),
+    /// and recomputes the doors. Used when the chart of a piece could not be built (its map
+    /// crowds past double precision). Returns the indices of the new pieces (empty if the
+    /// piece is too small to cut).
+    pub fn split(&mut self, field: &DistanceField, i: usize) -> Vec<usize> {
+        let grid = field.grid();
+        let (w, h, res) = (grid.width(), grid.height(), grid.resolution());
+        let d: Vec<f64> = (0..w * h)
+            .map(|k| field.center_distance(CellIndex::new(k / w, k % w)))
+            .collect();
+        let labels = &self.labels;
+        let members = |k: usize| labels[k] == Some(i as u32);
+        let Some(start) = (0..w * h).find(|&k| members(k)) else {
+            return Vec::new();
+        };
+        let (end, _) = farthest(&members, w, h, start);
+        let dist = dijkstra(&members, w, h, end);
+        let length = dist
+            .iter()
+            .copied()
+            .filter(|v| v.is_finite())
+            .fold(0.0, f64::max);
+        if length < 4.0 {
+            return Vec::new();
+        }
+        let far: Vec<bool> = (0..w * h)
+            .map(|k| members(k) && dist[k].is_finite() && dist[k] >= 0.5 * length)
+            .collect();
+        // Connected parts of the far band become new pieces.
+        let mut added = Vec::new();
+        let mut stack = Vec::new();
+        for s0 in 0..w * h {
+            if !far[s0] || self.labels[s0] != Some(i as u32) {
+                continue;
+            }
+            let l = self.pieces.len() as u32;
+            self.labels[s0] = Some(l);
+            stack.push(s0);
+            while let Some(k) = stack.pop() {
+                for n in neighbours(k, w, h) {
+                    if far[n] && self.labels[n] == Some(i as u32) {
+                        self.labels[n] = Some(l);
+                        stack.push(n);
+                    }
+                }
+            }
+            self.pieces.push(self.pieces[i].clone());
+            added.push(l as usize);
+        }
+        for &l in std::iter::once(&i).chain(&added) {
+            let (mut peak, mut best, mut cells) = (C64::new(0.0, 0.0), f64::NEG_INFINITY, 0);
+            for k in 0..w * h {
+                if self.labels[k] == Some(l as u32) {
+                    cells += 1;
+                    if d[k] > best {
+                        best = d[k];
+                        peak = grid.cell_center(CellIndex::new(k / w, k % w));
+                    }
+                }
+            }
+            let labels = &self.labels;
+            let members = |k: usize| labels[k] == Some(l as u32);
+            let aspect = geodesic_diameter(&members, w, h, labels, l) * res / (2.0 * best);
+            let p = &mut self.pieces[l];
+            (p.peak, p.peak_clearance, p.cells, p.aspect) = (peak, best, cells, aspect);
+            p.crowding_cost = f64::NAN;
+        }
+        self.doors = doors(grid, &d, &self.labels);
+        added
     }
 }
 
@@ -216,7 +304,15 @@ pub fn decompose(
         res,
         robot_radius,
     };
-    let (mut labels, mut count, mut costs) = merging.merge(labels, count, grid, mc);
+    let (labels, count, costs) = merging.merge(labels, count, grid, mc);
+    let count_before_cut = count;
+    let (labels, count, costs) = merging.cut(labels, count, costs, params.cut_cost);
+    // The bands may leave slivers too small for the robot: merged (or dropped) again.
+    let (mut labels, mut count, mut costs) = if costs.len() > count_before_cut {
+        merging.merge(labels, count, grid, mc)
+    } else {
+        (labels, count, costs)
+    };
     let mut single_chart_crowding = f64::NAN;
     if count > 1 {
         let (est, component) = merging.single_chart(&labels, count, &feasible);
@@ -687,14 +783,26 @@ impl Merging<'_> {
     /// The crowding cost of the piece made of `cells`: max over its core cells of the
     /// weighted geodesic distance ∫ ds/(2c) from its peak.
     fn cost(&self, cells: &[usize], core: &[bool]) -> f64 {
+        let dist = self.distances(cells);
+        cells
+            .iter()
+            .filter(|&&k| core[k])
+            .map(|&k| dist[k])
+            .filter(|v| v.is_finite())
+            .fold(0.0, f64::max)
+    }
+
+    /// The weighted geodesic distance ∫ ds/(2c) from the peak of the piece made of `cells`
+    /// to each of its cells (dense over the grid, ∞ elsewhere).
+    fn distances(&self, cells: &[usize]) -> Vec<f64> {
+        let n = self.w * self.h;
+        let mut dist = vec![f64::INFINITY; n];
         let Some(&peak) = cells
             .iter()
             .max_by(|&&a, &&b| self.d[a].total_cmp(&self.d[b]).then(b.cmp(&a)))
         else {
-            return 0.0;
+            return dist;
         };
-        // Dense scratch over the whole grid: member flags and distances (∞ = not reached).
-        let n = self.w * self.h;
         let mut member = vec![false; n];
         for &k in cells {
             member[k] = true;
@@ -712,16 +820,11 @@ impl Merging<'_> {
                 o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
             }
         }
-        let mut dist = vec![f64::INFINITY; n];
         dist[peak] = 0.0;
         let mut heap = BinaryHeap::from([Item(0.0, peak)]);
-        let mut worst = 0.0f64;
         while let Some(Item(dk, k)) = heap.pop() {
             if dk > dist[k] {
                 continue;
-            }
-            if core[k] {
-                worst = worst.max(dk);
             }
             let (r, c) = (k / self.w, k % self.w);
             let wk = 0.5 * self.res / self.width(k);
@@ -738,6 +841,96 @@ impl Merging<'_> {
                 }
             }
         }
-        worst
+        dist
+    }
+
+    /// Step 2b: every piece whose crowding cost exceeds `cut_cost` cut into bands of cost
+    /// width `cut_cost`/2 from its peak (core cells by their own distance, the others with
+    /// their nearest core cell, so no sliver along a wall is cut off); each connected part of
+    /// a band is a piece. Returns the new labels, their count and costs.
+    fn cut(
+        &self,
+        labels: Vec<Option<u32>>,
+        count: usize,
+        costs: Vec<f64>,
+        cut_cost: f64,
+    ) -> (Vec<Option<u32>>, usize, Vec<f64>) {
+        let n = self.w * self.h;
+        if costs.iter().all(|&c| c <= cut_cost) {
+            return (labels, count, costs);
+        }
+        let mut cells: Vec<Vec<usize>> = vec![Vec::new(); count];
+        let mut peak = vec![0.0f64; count];
+        for k in 0..n {
+            if let Some(l) = labels[k] {
+                cells[l as usize].push(k);
+                peak[l as usize] = peak[l as usize].max(self.width(k));
+            }
+        }
+        let mut band = vec![0u32; n];
+        let width = 0.5 * cut_cost;
+        for l in 0..count {
+            if costs[l] <= cut_cost {
+                continue;
+            }
+            let dist = self.distances(&cells[l]);
+            let core: Vec<usize> = cells[l]
+                .iter()
+                .copied()
+                .filter(|&k| self.width(k) >= 0.5 * peak[l] && dist[k].is_finite())
+                .collect();
+            for &k in &core {
+                band[k] = (dist[k] / width).floor() as u32;
+            }
+            // The other cells: the band of the nearest core cell (breadth-first).
+            let mut seen = vec![false; n];
+            let mut queue = std::collections::VecDeque::new();
+            for &k in &core {
+                seen[k] = true;
+                queue.push_back(k);
+            }
+            while let Some(k) = queue.pop_front() {
+                for nb in neighbours(k, self.w, self.h) {
+                    if !seen[nb] && labels[nb] == Some(l as u32) {
+                        seen[nb] = true;
+                        band[nb] = band[k];
+                        queue.push_back(nb);
+                    }
+                }
+            }
+        }
+        let mut out: Vec<Option<u32>> = vec![None; n];
+        let mut next = 0u32;
+        let mut stack = Vec::new();
+        for s in 0..n {
+            if labels[s].is_none() || out[s].is_some() {
+                continue;
+            }
+            out[s] = Some(next);
+            stack.push(s);
+            while let Some(k) = stack.pop() {
+                for nb in neighbours(k, self.w, self.h) {
+                    if out[nb].is_none() && labels[nb] == labels[s] && band[nb] == band[s] {
+                        out[nb] = Some(next);
+                        stack.push(nb);
+                    }
+                }
+            }
+            next += 1;
+        }
+        let count = next as usize;
+        let mut parts: Vec<Vec<usize>> = vec![Vec::new(); count];
+        let mut part_peak = vec![0.0f64; count];
+        for k in 0..n {
+            if let Some(l) = out[k] {
+                parts[l as usize].push(k);
+                part_peak[l as usize] = part_peak[l as usize].max(self.width(k));
+            }
+        }
+        let core: Vec<bool> = (0..n)
+            .map(|k| out[k].is_some_and(|l| self.width(k) >= 0.5 * part_peak[l as usize]))
+            .collect();
+        let costs = parts.iter().map(|p| self.cost(p, &core)).collect();
+        (out, count, costs)
     }
 }

@@ -136,7 +136,7 @@ pub enum KoebeError {
         tolerance: f64,
     },
     #[error(
-        "the integral equation for {boundary} could not be solved in sweep {sweep} (non-finite solution)"
+        "the integral equation for {boundary} could not be solved in sweep {sweep} (non-finite solution: typically the images of neighbouring boundary nodes collapsed onto each other, because the domain has a channel too long for its width, where a conformal map crowds like e^(−π·length/width); cut the domain into smaller pieces)"
     )]
     SolveFailed {
         boundary: BoundaryRole,
