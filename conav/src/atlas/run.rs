@@ -7,6 +7,9 @@
 //! saddle per obstacle of the chart); Koditschek–Rimon on request, with its exponent chosen
 //! per stage from [`EXPONENT_CANDIDATES`] by the critical-point check.
 //!
+//! Law: the speed profile towards the final goal; at full speed along −∇φ̃/|∇φ̃| towards a
+//! hand-over (no slow-down needed there).
+//!
 //! Integration: midpoint (RK2) steps of time h with the displacement bounded by 0.4 × the
 //! robot's clearance in the current chart (so no step can leave the chart: the trial point and
 //! the end point both lie within that distance), and, before a hand-over, by half the ball
@@ -139,10 +142,20 @@ impl Atlas {
             .map_err(|e| fail(e.to_string()))?;
             let rate = nav.goal_curvature();
             let last = si + 1 == route.stages.len();
+            // A hand-over needs no slow-down: the direction of −∇φ̃ at full speed (the step
+            // bound keeps the robot from stepping over the ball). The speed profile's floor
+            // would otherwise stall a stage whose local goal lies in a narrow door: there the
+            // goal's curvature is large and |∇φ̃| far from it small.
             let velocity = |p: C64| -> Result<C64, AtlasError> {
                 let v = nav.eval(p).map_err(|e| fail(e.to_string()))?;
                 let dist = (p - stage.goal).norm();
-                Ok(-v.grad_z * profile.factor(v.grad_z.norm_sqr(), dist, rate))
+                let g = v.grad_z.norm();
+                let factor = if last || !(g > 0.0) {
+                    profile.factor(v.grad_z.norm_sqr(), dist, rate)
+                } else {
+                    params.speed / g
+                };
+                Ok(-v.grad_z * factor)
             };
             run.samples.push(AtlasSample {
                 t,
