@@ -270,3 +270,42 @@ fn three_room_plan() {
     let saved = fig.save(dir, "atlas_three_rooms").unwrap();
     eprintln!("  figure: {saved:?}");
 }
+
+#[test]
+fn a_door_narrower_than_the_robot_is_named() {
+    // The dumbbell's door narrowed to 0.3 m (y ∈ [1.85, 2.15]); the robot's diameter is 0.4 m.
+    let mut grid = samples::dumbbell();
+    for j in 0..31 {
+        for y in [1.55 + j as f64 * 0.01, 2.15 + j as f64 * 0.01] {
+            for x in [4.47, 4.53] {
+                if let Some(c) = grid.cell_at(C64::new(x, y))
+                    && !(1.85..2.15).contains(&y)
+                {
+                    grid.set(c, conav::occupancy::Cell::Occupied);
+                }
+            }
+        }
+    }
+    let atlas = Atlas::build(&grid, 0.2, &AtlasParams::default()).unwrap();
+    let err = atlas
+        .route(C64::new(1.5, 1.0), C64::new(7.5, 3.0))
+        .unwrap_err()
+        .to_string();
+    let (at, width) = atlas
+        .widest_passage(C64::new(1.5, 1.0), C64::new(7.5, 3.0))
+        .unwrap();
+    assert!(
+        (at - C64::new(4.5, 2.0)).norm() < 0.1 && (width - 0.3).abs() < 0.06,
+        "door at {at}, width {width}"
+    );
+    assert!(
+        err.contains("no route from the start (1.5, 1)")
+            && err.contains("to the goal (7.5, 3)")
+            && err.contains(&format!(
+                "a door {width:.3} wide at ({:.3}, {:.3})",
+                at.re, at.im
+            ))
+            && err.contains("narrower than the robot's diameter 0.400"),
+        "{err}"
+    );
+}

@@ -7,6 +7,9 @@
 //! goal (plus |midpoint − goal|). The route is then advanced to the last of its charts that
 //! holds the start: a start in two charts takes the one further along its route.
 //!
+//! No route: the error names both ends and, when a passage of free cells joins them, the
+//! narrowest door of the widest such passage (its midpoint and width).
+//!
 //! Local goal of the hand-over from chart p to chart q: the point of the overlap, among the
 //! cell centres within two door clearances of the door's midpoint, that maximises
 //! c(z) = min(clearance in p, clearance in q). The switching ball has radius c/2 about it, so
@@ -144,6 +147,18 @@ impl Atlas {
             }
         }
         let Some((length, last)) = best else {
+            let narrowest = self
+                .widest_passage(start, goal)
+                .filter(|&(_, width)| width < 2.0 * self.decomposition.robot_radius)
+                .map(|(at, width)| {
+                    format!(
+                        "; the widest passage between them is a door {width:.3} wide at ({:.3}, {:.3}), narrower than the robot's diameter {:.3}",
+                        at.re,
+                        at.im,
+                        2.0 * self.decomposition.robot_radius
+                    )
+                })
+                .unwrap_or_default();
             return Err(AtlasError::NoRoute {
                 from: format!(
                     "the start ({}, {}) (chart {})",
@@ -151,7 +166,7 @@ impl Atlas {
                 ),
                 to: format!("the goal ({}, {}) (chart {})", goal.re, goal.im, goals[0]),
                 note: if self.failed.is_empty() {
-                    String::new()
+                    narrowest
                 } else {
                     format!(
                         " (or through the {} pieces whose charts could not be built: {})",
@@ -199,6 +214,45 @@ impl Atlas {
             stages,
             length,
         })
+    }
+
+    /// The widest passage from `start` to `goal` through the cells not blocked: the cell where
+    /// the path that keeps the largest clearance from the blocked cells is narrowest, and the
+    /// passage width there (twice that clearance). `None` if no path of free cells joins them.
+    pub fn widest_passage(&self, start: C64, goal: C64) -> Option<(C64, f64)> {
+        let grid = &self.grid;
+        let (w, h) = (grid.width(), grid.height());
+        let (s, g) = (grid.cell_at(start)?, grid.cell_at(goal)?);
+        let (s, g) = (s.row * w + s.col, g.row * w + g.col);
+        let d = |k: usize| self.field.center_distance(CellIndex::new(k / w, k % w));
+        // Max-min Dijkstra: best[k] = the largest bottleneck of a path from the start to k.
+        let mut best = vec![f64::NEG_INFINITY; w * h];
+        let mut neck = vec![usize::MAX; w * h];
+        best[s] = d(s);
+        neck[s] = s;
+        let mut heap = BinaryHeap::from([Widest(best[s], s)]);
+        while let Some(Widest(b, k)) = heap.pop() {
+            if b < best[k] {
+                continue;
+            }
+            if k == g {
+                let at = grid.cell_center(CellIndex::new(neck[k] / w, neck[k] % w));
+                return Some((at, 2.0 * b));
+            }
+            for n in super::decompose::neighbours(k, w, h) {
+                if grid.cells()[n].is_blocked() {
+                    continue;
+                }
+                let dn = d(n);
+                let (nb, nk) = if dn < b { (dn, n) } else { (b, neck[k]) };
+                if nb > best[n] {
+                    best[n] = nb;
+                    neck[n] = nk;
+                    heap.push(Widest(nb, n));
+                }
+            }
+        }
+        None
     }
 
     /// Why the chart of `piece` was not built, if it was not.
@@ -267,5 +321,20 @@ impl PartialOrd for Item {
 impl Ord for Item {
     fn cmp(&self, o: &Self) -> Ordering {
         o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
+    }
+}
+
+/// A max-heap entry of the widest-path search.
+#[derive(PartialEq)]
+struct Widest(f64, usize);
+impl Eq for Widest {}
+impl PartialOrd for Widest {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Widest {
+    fn cmp(&self, o: &Self) -> Ordering {
+        self.0.total_cmp(&o.0).then(o.1.cmp(&self.1))
     }
 }
