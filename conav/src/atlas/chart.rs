@@ -16,7 +16,9 @@ use super::decompose::{Decomposition, multi_source};
 use crate::C64;
 use crate::conformal::{ConformalMap, KoebeParams, Termination};
 use crate::geometry::Region;
-use crate::occupancy::{Cell, CellIndex, GridParams, OccupancyGrid, grid_workspace};
+use crate::occupancy::{
+    Cell, CellIndex, DEFAULT_SMOOTHING_CELLS, GridParams, OccupancyGrid, grid_workspace,
+};
 use crate::transform::{Location, Transformation};
 use rayon::prelude::*;
 use std::time::Instant;
@@ -88,7 +90,8 @@ impl Default for ChartParams {
     }
 }
 
-/// The masked map of chart `i` (every free cell further than δ from piece `i` blocked).
+/// The masked map of chart `i` (every free cell further than δ from piece `i` blocked),
+/// cropped to the mask's bounding box plus [`CROP_MARGIN`] cells.
 pub fn chart_grid(
     grid: &OccupancyGrid,
     decomposition: &Decomposition,
@@ -109,13 +112,37 @@ pub fn chart_grid(
     let free = |k: usize| !grid.cells()[k].is_blocked();
     let dist = multi_source(&free, w, h, &sources, delta);
     let mut masked = grid.clone();
+    let (mut r0, mut r1, mut c0, mut c1) = (h, 0, w, 0);
     for (k, dk) in dist.iter().enumerate() {
-        if free(k) && !dk.is_finite() {
-            masked.set(CellIndex::new(k / w, k % w), Cell::Occupied);
+        if free(k) {
+            if dk.is_finite() {
+                let (r, c) = (k / w, k % w);
+                (r0, r1, c0, c1) = (r0.min(r), r1.max(r), c0.min(c), c1.max(c));
+            } else {
+                masked.set(CellIndex::new(k / w, k % w), Cell::Occupied);
+            }
         }
     }
-    masked
+    if r0 > r1 {
+        return masked;
+    }
+    // Cropped to the mask with a margin of blocked cells (everything beyond is blocked
+    // anyway), so that tracing a chart costs what the chart's size needs, not the map's.
+    let m = CROP_MARGIN;
+    masked.crop(
+        r0.saturating_sub(m)..(r1 + m + 1).min(h),
+        c0.saturating_sub(m)..(c1 + m + 1).min(w),
+    )
 }
+
+/// Smallest default smoothing width of a chart's boundaries (metres; a single chart keeps
+/// today's [`DEFAULT_SMOOTHING_CELLS`] cells). Why: the node count of a boundary is about
+/// 3.4·perimeter/σ, so on fine maps (3 cm cells: σ = 12 cm) four cells cost far more nodes than
+/// the rooms and aisles need; 0.2 m is four cells of the common 5 cm map.
+pub const MIN_CHART_SMOOTHING: f64 = 0.2;
+
+/// Blocked cells kept around a chart's mask when it is cropped.
+const CROP_MARGIN: usize = 3;
 
 /// Builds the charts of `decomposition` on `grid` (in parallel) — every piece's, or those of
 /// `only` — each one's result in piece order (in the order of `only`).
@@ -156,8 +183,12 @@ pub fn build_charts(
                 &masked
             };
             let seeds = [(format!("chart {i} centre"), piece.peak)];
+            let mut grid_params = params.grid;
+            if !single && grid_params.smoothing.is_none() {
+                grid_params.smoothing = Some((DEFAULT_SMOOTHING_CELLS * res).max(MIN_CHART_SMOOTHING));
+            }
             let space =
-                grid_workspace(chart_grid, decomposition.robot_radius, &seeds, &params.grid)
+                grid_workspace(chart_grid, decomposition.robot_radius, &seeds, &grid_params)
                     .map_err(|e| AtlasError::ChartWorkspace {
                         chart: i,
                         message: e.to_string(),

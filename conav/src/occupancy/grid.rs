@@ -141,6 +141,40 @@ impl OccupancyGrid {
         )
     }
 
+    /// The window of rows `rows` and columns `cols` as a grid of its own, placed where it lies
+    /// (cells beyond the window count as outside, hence blocked).
+    ///
+    /// # Panics
+    /// If the window is empty or not inside the grid (a caller bug).
+    pub fn crop(&self, rows: std::ops::Range<usize>, cols: std::ops::Range<usize>) -> Self {
+        assert!(
+            rows.start < rows.end
+                && rows.end <= self.height
+                && cols.start < cols.end
+                && cols.end <= self.width,
+            "crop {rows:?} × {cols:?} of a {}×{} grid",
+            self.width,
+            self.height
+        );
+        let cells = rows
+            .clone()
+            .flat_map(|r| {
+                self.cells[r * self.width + cols.start..r * self.width + cols.end]
+                    .iter()
+                    .copied()
+            })
+            .collect();
+        let origin = self.from_grid(C64::new(cols.start as f64, rows.start as f64));
+        OccupancyGrid::new(
+            cols.end - cols.start,
+            rows.end - rows.start,
+            self.resolution,
+            origin,
+            self.yaw,
+            cells,
+        )
+    }
+
     /// Number of columns.
     pub fn width(&self) -> usize {
         self.width
