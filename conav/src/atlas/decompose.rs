@@ -221,11 +221,11 @@ impl Decomposition {
         }
         for &l in std::iter::once(&i).chain(&added) {
             let (mut peak, mut best, mut cells) = (C64::new(0.0, 0.0), f64::NEG_INFINITY, 0);
-            for k in 0..w * h {
+            for (k, &dk) in d.iter().enumerate() {
                 if self.labels[k] == Some(l as u32) {
                     cells += 1;
-                    if d[k] > best {
-                        best = d[k];
+                    if dk > best {
+                        best = dk;
                         peak = grid.cell_center(CellIndex::new(k / w, k % w));
                     }
                 }
@@ -659,8 +659,8 @@ impl Merging<'_> {
         let n = self.w * self.h;
         // The core of every part: cells with c ≥ half the part's peak c.
         let mut part_peak = vec![0.0f64; count];
-        for k in 0..n {
-            if let Some(l) = labels[k] {
+        for (k, l) in labels.iter().enumerate() {
+            if let Some(l) = *l {
                 part_peak[l as usize] = part_peak[l as usize].max(self.width(k));
             }
         }
@@ -668,8 +668,8 @@ impl Merging<'_> {
             .map(|k| labels[k].is_some_and(|l| self.width(k) >= 0.5 * part_peak[l as usize]))
             .collect();
         let mut cells: Vec<Vec<usize>> = vec![Vec::new(); count];
-        for k in 0..n {
-            if let Some(l) = labels[k] {
+        for (k, l) in labels.iter().enumerate() {
+            if let Some(l) = *l {
                 cells[l as usize].push(k);
             }
         }
@@ -764,8 +764,8 @@ impl Merging<'_> {
         let reach = multi_source(&|k| feasible[k], self.w, self.h, &[peak], f64::INFINITY);
         let component: Vec<bool> = reach.iter().map(|v| v.is_finite()).collect();
         let mut part_peak = vec![0.0f64; count];
-        for k in 0..n {
-            if let Some(l) = labels[k] {
+        for (k, l) in labels.iter().enumerate() {
+            if let Some(l) = *l {
                 part_peak[l as usize] = part_peak[l as usize].max(self.width(k));
             }
         }
@@ -861,8 +861,8 @@ impl Merging<'_> {
         }
         let mut cells: Vec<Vec<usize>> = vec![Vec::new(); count];
         let mut peak = vec![0.0f64; count];
-        for k in 0..n {
-            if let Some(l) = labels[k] {
+        for (k, l) in labels.iter().enumerate() {
+            if let Some(l) = *l {
                 cells[l as usize].push(k);
                 peak[l as usize] = peak[l as usize].max(self.width(k));
             }
@@ -921,8 +921,8 @@ impl Merging<'_> {
         let count = next as usize;
         let mut parts: Vec<Vec<usize>> = vec![Vec::new(); count];
         let mut part_peak = vec![0.0f64; count];
-        for k in 0..n {
-            if let Some(l) = out[k] {
+        for (k, l) in out.iter().enumerate() {
+            if let Some(l) = *l {
                 parts[l as usize].push(k);
                 part_peak[l as usize] = part_peak[l as usize].max(self.width(k));
             }

@@ -150,7 +150,7 @@ impl Atlas {
                 let v = nav.eval(p).map_err(|e| fail(e.to_string()))?;
                 let dist = (p - stage.goal).norm();
                 let g = v.grad_z.norm();
-                let factor = if last || !(g > 0.0) {
+                let factor = if last || g.is_nan() || g <= 0.0 {
                     profile.factor(v.grad_z.norm_sqr(), dist, rate)
                 } else {
                     params.speed / g
