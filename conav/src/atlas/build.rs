@@ -8,7 +8,7 @@ use crate::occupancy::{DistanceField, OccupancyGrid, remove_specks};
 use std::time::Instant;
 
 /// Rounds of cutting pieces whose maps failed in two.
-pub const MAX_SPLITS: usize = 3;
+pub const MAX_SPLITS: usize = 6;
 
 /// Options of [`Atlas::build`].
 #[derive(Clone, Debug, Default)]

@@ -208,13 +208,23 @@ impl Decomposition {
             let l = self.pieces.len() as u32;
             self.labels[s0] = Some(l);
             stack.push(s0);
+            let mut part = vec![s0];
             while let Some(k) = stack.pop() {
                 for n in neighbours(k, w, h) {
                     if far[n] && self.labels[n] == Some(i as u32) {
                         self.labels[n] = Some(l);
                         stack.push(n);
+                        part.push(n);
                     }
                 }
+            }
+            // A part too small to hold the robot stays with the piece (no sliver charts).
+            let best = part.iter().map(|&k| d[k]).fold(f64::NEG_INFINITY, f64::max);
+            if best - FRAC_1_SQRT_2 * res < self.robot_radius + 2.0 * res {
+                for &k in &part {
+                    self.labels[k] = Some(i as u32);
+                }
+                continue;
             }
             self.pieces.push(self.pieces[i].clone());
             added.push(l as usize);
