@@ -32,7 +32,8 @@ pub struct ChartReport {
     pub best_change: f64,
     /// Nodes per boundary, outer first.
     pub nodes: Vec<usize>,
-    /// The piece's aspect and e^{−π·aspect}.
+    /// The piece's aspect, and its crowding estimate e^{−π·cost} ([`super::decompose`], step 3;
+    /// NaN for a piece made by [`Decomposition::split`]).
     pub aspect: f64,
     pub crowding_estimate: f64,
     /// Measured crowding: min |T′| over the piece's cells in the chart over |T′(centre)|.

@@ -93,8 +93,8 @@ pub const DEFAULT_CUT_COST: f64 = 5.0;
 /// crowding family Ω_L rasterised at 2 cm: 7.5e-4 at L = 3 (one chart builds to 1e-13 and
 /// T′ keeps 12 digits there), 7.4e-6 at L = 4; the dumbbell (two rooms, one 0.9 m door)
 /// 5.1e-5, which should stay two charts. The estimate is conservative on real maps: it
-/// gives 3e-7 for the TurtleBot3 world, whose single map builds (so that map still gets two
-/// charts).
+/// gives 3e-7 for the TurtleBot3 world, whose single map builds (so that map still gets
+/// several charts).
 pub const DEFAULT_MIN_SINGLE_CROWDING: f64 = 1e-4;
 
 /// Basins meeting at a saddle above this fraction of the smaller peak always merge: the smaller
