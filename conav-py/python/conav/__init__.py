@@ -19,6 +19,12 @@ Typical use::
     v, omega = ctrl.command((0.5, 0.2, 1.0)) # pose (x, y, θ) → command, limits applied
     sim = conav.simulate(scene, T)           # the scene's robots, as numpy arrays
 
+A building (a grid map with rooms behind doors) is covered by an atlas of charts::
+
+    atlas = conav.Atlas.build(conav.Scene.load("scenes/three-rooms/three-rooms.toml"))
+    chart, w, dw = atlas.eval(np.array([1.5 + 1j]))  # the chart of each point, its T and T′
+    runs = atlas.simulate()                   # per robot: t, x, phi, chart, route, switches
+
 Points are complex numbers or arrays (any shape), or real arrays of shape (..., 2); answers
 come back in the same form. A point outside the workspace or not finite raises
 ``conav.EvalError`` (or gives NaN answers with ``errors="nan"``). Every error conav raises is a
@@ -27,6 +33,7 @@ come back in the same form. A point outside the workspace or not finite raises
 
 from ._conav import (
     INSIDE,
+    Atlas,
     MAX_EXPONENT,
     ON_BOUNDARY,
     OUTSIDE,
@@ -53,6 +60,7 @@ from ._conav import (
 )
 
 __all__ = [
+    "Atlas",
     "ControlError",
     "Controller",
     "Dynamic",

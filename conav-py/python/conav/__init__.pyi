@@ -1,7 +1,7 @@
 """Type stubs of conav (the classes live in the compiled module conav._conav)."""
 
 from os import PathLike
-from typing import Any, Literal, Optional, Sequence, Tuple, Union, overload
+from typing import Any, Dict, List, Literal, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -174,6 +174,36 @@ class Map:
         function: Optional[Function] = None,
     ) -> Navigation:
         """φ∘T for the goal (default: the scene's), function and exponent (defaults: the scene's)."""
+
+class Atlas:
+    """Overlapping conformal charts covering a building's free space (rooms behind doors,
+    long corridors), each with its own map onto its own sphere world."""
+
+    @staticmethod
+    def build(scene: Scene) -> Atlas:
+        """Decomposes the free space and builds every chart (GIL released); ValueError if one
+        chart serves the scene (use Map.build), MapError if no chart can be built."""
+    @staticmethod
+    def load(path: Path, scene: Scene) -> Atlas:
+        """An atlas saved by `save` or `conav map --save`, checked against the scene's grid."""
+    def save(self, path: Path) -> None:
+        """Writes every chart's region and map into one versioned file, atomically."""
+    @property
+    def report(self) -> Dict[str, Any]:
+        """The fields of `conav map --json` on an atlas: charts, not_built, doors, …"""
+    @property
+    def scene(self) -> Scene: ...
+    def __len__(self) -> int:
+        """The number of charts."""
+    def eval(self, z: Points) -> Tuple[Any, Any, Any]:
+        """(chart, T(z), T′(z)): the chart holding each point deepest (-1 outside every chart,
+        then NaN values) and that chart's map, in the forms of Map.eval."""
+    def route(self, start: complex, goal: complex) -> Dict[str, Any]:
+        """charts, local_goals (complex), balls, length of the route from start to goal."""
+    def simulate(self) -> List[Dict[str, Any]]:
+        """The scene's robots run through the charts: per robot index, model, reached_goal,
+        stop, time, t, x, v, phi, chart (per sample), route, switch_times,
+        closest_to_blocked."""
 
 class Navigation:
     """A navigation function (Koditschek–Rimon or harmonic) pulled back to the workspace, φ∘T."""
