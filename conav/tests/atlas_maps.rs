@@ -1,5 +1,5 @@
-//! Atlases on real map_server maps from `../shared/maps/` (or `$CONAV_MAPS`) and on the
-//! synthetic buildings of `atlas::samples` (not shipped: ignored by default, run with
+//! Atlases on the real map_server maps shipped in `scenes/maps/` (or `$CONAV_MAPS`) and on the
+//! synthetic buildings of `atlas::samples` (slow: ignored by default, run with
 //! `cargo test --release -p conav --test atlas_maps -- --ignored --nocapture --test-threads 1`).
 //! Each prints the size, the charts (sweeps, accuracy, nodes, crowding), the build time and
 //! every robot's outcome (time, switches, closest approach to an occupied cell, densified),
@@ -12,17 +12,13 @@ use conav::occupancy::DistanceField;
 use conav::scene::load_occupancy_map;
 use std::path::PathBuf;
 
-/// The YAML file of `$CONAV_MAPS/<name>/`, else of the shared maps next to the repository (or
-/// its worktree).
+/// The YAML file of `$CONAV_MAPS/<name>/`, else of the maps shipped in `scenes/maps/`.
 fn map(name: &str) -> Option<PathBuf> {
     let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     std::env::var_os("CONAV_MAPS")
         .map(PathBuf::from)
         .into_iter()
-        .chain([
-            here.join("../../shared/maps"),
-            here.join("../../../shared/maps"),
-        ])
+        .chain([here.join("../scenes/maps")])
         .filter_map(|dir| {
             let mut yaml: Vec<PathBuf> = std::fs::read_dir(dir.join(name))
                 .ok()?
