@@ -108,33 +108,32 @@ impl Atlas {
         let pts: Points = points::read(z, "z")?;
         let atlas = self.inner.clone();
         let zs = &pts.zs;
-        let (charts, w, dw) = py.detach(|| {
-            let nan = C64::new(f64::NAN, f64::NAN);
-            let mut out = (Vec::new(), Vec::new(), Vec::new());
-            for &z in zs.iter() {
-                let best = atlas
-                    .charts_at(z)
-                    .into_iter()
-                    .max_by(|a, b| a.1.total_cmp(&b.1));
-                match best.map(|(i, _)| (i, atlas.charts[i].map.eval(z))) {
-                    Some((i, Ok(v))) => {
-                        out.0.push(i as i64);
-                        out.1.push(v.w);
-                        out.2.push(v.dw);
-                    }
-                    Some((i, Err(e))) => return Err((i, e)),
-                    None => {
-                        out.0.push(-1);
-                        out.1.push(nan);
-                        out.2.push(nan);
+        let (charts, w, dw) = py
+            .detach(|| {
+                let nan = C64::new(f64::NAN, f64::NAN);
+                let mut out = (Vec::new(), Vec::new(), Vec::new());
+                for &z in zs.iter() {
+                    let best = atlas
+                        .charts_at(z)
+                        .into_iter()
+                        .max_by(|a, b| a.1.total_cmp(&b.1));
+                    match best.map(|(i, _)| (i, atlas.charts[i].map.eval(z))) {
+                        Some((i, Ok(v))) => {
+                            out.0.push(i as i64);
+                            out.1.push(v.w);
+                            out.2.push(v.dw);
+                        }
+                        Some((i, Err(e))) => return Err((i, e)),
+                        None => {
+                            out.0.push(-1);
+                            out.1.push(nan);
+                            out.2.push(nan);
+                        }
                     }
                 }
-            }
-            Ok(out)
-        })
-        .map_err(|(i, e)| {
-            EvalError::new_err(format!("chart {i}: {e}"))
-        })?;
+                Ok(out)
+            })
+            .map_err(|(i, e)| EvalError::new_err(format!("chart {i}: {e}")))?;
         Ok((
             points::int_out(py, &pts.form, charts)?,
             points::complex_out(py, &pts.form, w)?,
@@ -187,9 +186,18 @@ impl Atlas {
                 d.set_item("reached_goal", r.run.summary.reached_goal)?;
                 d.set_item("stop", format!("{:?}", rec.stop))?;
                 d.set_item("time", rec.final_time)?;
-                d.set_item("t", PyArray1::from_vec(py, rec.samples.iter().map(|s| s.t).collect()))?;
-                d.set_item("x", PyArray1::from_vec(py, rec.samples.iter().map(|s| s.x).collect()))?;
-                d.set_item("v", PyArray1::from_vec(py, rec.samples.iter().map(|s| s.v).collect()))?;
+                d.set_item(
+                    "t",
+                    PyArray1::from_vec(py, rec.samples.iter().map(|s| s.t).collect()),
+                )?;
+                d.set_item(
+                    "x",
+                    PyArray1::from_vec(py, rec.samples.iter().map(|s| s.x).collect()),
+                )?;
+                d.set_item(
+                    "v",
+                    PyArray1::from_vec(py, rec.samples.iter().map(|s| s.v).collect()),
+                )?;
                 d.set_item(
                     "phi",
                     PyArray1::from_vec(py, rec.samples.iter().map(|s| s.phi).collect()),

@@ -56,7 +56,10 @@ fn office_figures_show_the_walls_name_the_obstacles_and_circle_tiny_disks() {
     // The range is the map's known part (free or occupied cells, a 4-cell margin) ...
     let (lo, hi) = conav::figures::cells::known_extent(grid);
     for corner in [lo, hi] {
-        assert!(b.contains(corner), "known-extent corner {corner} outside {b:?}");
+        assert!(
+            b.contains(corner),
+            "known-extent corner {corner} outside {b:?}"
+        );
     }
     for row in 0..grid.height() {
         for col in 0..grid.width() {

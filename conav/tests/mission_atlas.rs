@@ -229,14 +229,14 @@ fn a_saved_atlas_loads_bit_for_bit_and_checks_its_grid() {
         Err(e) => e.to_string(),
     };
     let err = error(conav::atlas::Atlas::from_json(
-        &text, &other, RADIUS, &params,
+        &text, &other, RADIUS, params,
     ));
     assert!(err.contains("saved for another map"), "{err}");
     let err = error(conav::atlas::Atlas::from_json(&text, &grid, 0.25, params));
     assert!(err.contains("robot radius 0.2"), "{err}");
     let map_text = atlas.charts[0].map.to_json().unwrap();
     let err = error(conav::atlas::Atlas::from_json(
-        &map_text, &grid, RADIUS, &params,
+        &map_text, &grid, RADIUS, params,
     ));
     assert!(err.contains("\"format\": \"conav-map\""), "{err}");
 }

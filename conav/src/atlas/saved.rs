@@ -271,7 +271,7 @@ impl Atlas {
                         .iter()
                         .map(|&[re, im]| C64::new(re, im))
                         .collect();
-                    if c.len() % 2 == 0 {
+                    if c.len().is_multiple_of(2) {
                         return Err(fail("a boundary has an even number of coefficients".into()));
                     }
                     SmoothCurve::from_coefficients("chart contour", c)
