@@ -215,7 +215,7 @@ pub fn add_outputs(
         .unzip();
     let pairs: Vec<_> = routes.iter().zip(&runs).collect();
     let figure = atlas_figure(atlas, &pairs, 900).context("drawing the atlas")?;
-    add_figure(staged, &name("atlas"), &figure)?;
+    crate::figures_out::add_figure(staged, &name("atlas"), &figure)?;
     // One sphere world per chart used, with the stages run on it.
     let mut used: Vec<usize> = outcome
         .runs
@@ -242,28 +242,12 @@ pub fn add_outputs(
             .collect();
         let figure = sphere_world_figure(&nav.nav, &stage_runs, &params)
             .with_context(|| format!("drawing chart {chart}'s sphere world"))?;
-        add_figure(
+        crate::figures_out::add_figure(
             staged,
             &name(&format!("sphere-world-chart{chart}")),
             &figure,
         )?;
     }
-    Ok(())
-}
-
-fn add_figure(staged: &mut Staged, file: &str, figure: &conav::plot::Figure) -> Result<()> {
-    staged.add(
-        format!("{file}.svg"),
-        figure
-            .to_svg_string()
-            .with_context(|| format!("drawing {file}"))?,
-    );
-    staged.add(
-        format!("{file}.png"),
-        figure
-            .to_png_bytes()
-            .with_context(|| format!("drawing {file}"))?,
-    );
     Ok(())
 }
 

@@ -20,7 +20,8 @@ fn name(prefix: &str, stem: &str) -> String {
     }
 }
 
-fn add_figure(staged: &mut Staged, file: &str, figure: &Figure) -> Result<()> {
+/// `figure` as `file`.svg and `file`.png.
+pub fn add_figure(staged: &mut Staged, file: &str, figure: &Figure) -> Result<()> {
     staged.add(
         format!("{file}.svg"),
         figure

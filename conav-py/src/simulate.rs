@@ -293,30 +293,6 @@ fn run_json(scene: &conav::scene::Scene, r: &RobotRun) -> serde_json::Value {
             "max_increase": s.lyapunov.max_increase,
             "non_increasing": s.lyapunov.non_increasing,
         },
-        "unicycle": unicycle_json(r),
-    })
-}
-
-/// A unicycle run's limits against the recorded v, ω, and its final heading (null for point
-/// robots), as `conav simulate --json` writes it.
-fn unicycle_json(r: &RobotRun) -> serde_json::Value {
-    let (Some(u), Some(last)) = (r.robot.unicycle, r.record.poses.last()) else {
-        return serde_json::Value::Null;
-    };
-    let max = |f: fn(&conav::sim::PoseSample) -> f64| {
-        r.record
-            .poses
-            .iter()
-            .map(|p| f(p).abs())
-            .fold(0.0, f64::max)
-    };
-    json!({
-        "max_speed": u.max_speed,
-        "max_turn_rate": u.max_turn_rate,
-        "max_v": max(|p| p.v),
-        "max_omega": max(|p| p.omega),
-        "final_theta": last.theta,
-        "final_heading": u.final_heading,
-        "heading_error": u.final_heading.map(|h| conav::control::unicycle::wrap(last.theta - h).abs()),
+        "unicycle": conav::report::unicycle_json(r),
     })
 }

@@ -4,6 +4,7 @@
 
 use crate::atlas::Atlas;
 use crate::conformal::{ConformalMap, KoebeReport, cells::Cells};
+use crate::mission::RobotRun;
 use crate::scene::Scene;
 use serde_json::{Value, json};
 
@@ -126,5 +127,29 @@ pub fn atlas_json(atlas: &Atlas) -> Value {
             "midpoint": [d.midpoint.re, d.midpoint.im],
             "clearance": d.clearance,
         })).collect::<Vec<_>>(),
+    })
+}
+
+/// A unicycle run's limits against the recorded v, ω, and its final heading (`null` for point
+/// robots): `summary.json`'s `unicycle`.
+pub fn unicycle_json(r: &RobotRun) -> Value {
+    let (Some(u), Some(last)) = (r.robot.unicycle, r.record.poses.last()) else {
+        return Value::Null;
+    };
+    let max = |f: fn(&crate::sim::PoseSample) -> f64| {
+        r.record
+            .poses
+            .iter()
+            .map(|p| f(p).abs())
+            .fold(0.0, f64::max)
+    };
+    json!({
+        "max_speed": u.max_speed,
+        "max_turn_rate": u.max_turn_rate,
+        "max_v": max(|p| p.v),
+        "max_omega": max(|p| p.omega),
+        "final_theta": last.theta,
+        "final_heading": u.final_heading,
+        "heading_error": u.final_heading.map(|h| crate::control::unicycle::wrap(last.theta - h).abs()),
     })
 }
