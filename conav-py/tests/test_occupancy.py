@@ -73,7 +73,7 @@ def test_grid_map_and_control_loop(memory_scene):
     sim = conav.simulate(memory_scene, T)
     fast, dynamic = sim.runs
     assert fast.summary["verified"], fast.summary
-    # The plain dynamic law is slow on a 6 m room (t_max 200): safe and V non-increasing.
+    # The dynamic robot (speed-normalised by default, damping 3 added): safe, energy non-increasing.
     assert dynamic.summary["min_clearance"] > 0 and dynamic.summary["lyapunov"]["non_increasing"]
 
 

@@ -87,8 +87,10 @@ def test_commands_match_the_simulator_bit_for_bit(uni_scene, uni_map, uni_sim):
                 assert ctrl.command(pose) == (v[j], omega[j])
                 assert uni.command(pose) == (v[j], omega[j])
             else:
+                # v is a state: the heading feed-forward uses the measured speed, as the
+                # simulator's does (which records ω at its own stage's speed: ≤ 1e-12 apart).
                 vj, wj = ctrl.command(pose, run.speed[j])
-                assert wj == omega[j]
+                assert abs(wj - run.omega[j]) <= 1e-12 * max(1.0, abs(run.omega[j]))
                 a_dt = spec["max_acceleration"] * 1e-3
                 assert vj == min(max(v[j], run.speed[j] - a_dt), run.speed[j] + a_dt)
 
@@ -182,7 +184,11 @@ def test_acceleration_limit_and_dt(uni_map):
     assert ctrl.dt == 0.01 and ctrl.model == "unicycle" and ctrl.robot is uni
     for speed in [0.0, 0.2, v_law, 0.49]:
         v, w = ctrl.command(pose, speed)
-        assert w == w_law and v == min(max(v_law, speed - 2.0 * 0.01), speed + 2.0 * 0.01)
+        assert (v, w) == uni.command(pose, speed, dt=0.01)
+        assert v == min(max(v_law, speed - 2.0 * 0.01), speed + 2.0 * 0.01)
+    # The heading feed-forward uses the measured speed: at the law's own speed, the law's ω.
+    assert ctrl.command(pose, v_law)[1] == w_law
+    assert ctrl.command(pose, 0.0)[1] != w_law
     # dt per call overrides the period; Unicycle.command applies the limit only with dt.
     assert ctrl.command(pose, 0.0, dt=0.1)[0] == min(v_law, 0.2)
     assert uni.command(pose, 0.0, dt=0.01) == ctrl.command(pose, 0.0)
