@@ -21,7 +21,7 @@ use super::error::{MissionError, RobotError};
 use super::lyapunov::LyapunovCheck;
 use super::outcome::{RobotRun, RunSummary};
 use super::params::{MissionParams, exponent_from_spec};
-use super::plan::controller;
+use super::plan::controller_with_floor;
 use crate::C64;
 use crate::atlas::{Atlas, AtlasError, AtlasParams, Route, decompose};
 use crate::conformal::{ConformalMap, NodeCount};
@@ -55,6 +55,10 @@ pub struct AtlasPlan {
 /// SVG) when it is rasterised to be decomposed: a door a fiftieth of the workspace wide is
 /// eight cells.
 pub const RASTER_CELLS: f64 = 400.0;
+
+/// The speed-normalised law's floor η on stages that end in a hand-over (the default 1e-6
+/// stalled robots in charts whose function is flat near a door: |∇φ̃| ≈ 4e-8 on the depot).
+pub const HANDOVER_SPEED_FLOOR: f64 = 1e-12;
 
 /// The atlas options a scene sets: its grid tracing options (`smoothing`, `min_speck_cells`,
 /// `open_border`) and its map settings (`tolerance`, `nodes`) for every chart.
@@ -334,7 +338,10 @@ impl<'a> AtlasMission<'a> {
             } else {
                 stage.ball
             };
-            let law = controller(&robot, slowdown).map_err(|e| fail(e.into()))?;
+            // Stages that end in a hand-over: full speed along −∇φ̃/|∇φ̃| down to a floor far
+            // below any gradient met (a chart's function can be very flat near its doors).
+            let floor = (!last).then_some(HANDOVER_SPEED_FLOOR);
+            let law = controller_with_floor(&robot, slowdown, floor).map_err(|e| fail(e.into()))?;
             let mut sim = self.sim.clone();
             sim.t_max = self.sim.t_max - t0;
             if sim.t_max <= 0.0 {

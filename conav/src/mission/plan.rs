@@ -212,14 +212,29 @@ pub(crate) fn controller(
     robot: &RobotSpec,
     slowdown_radius: f64,
 ) -> Result<control::RobotModel, control::ControlError> {
+    controller_with_floor(robot, slowdown_radius, None)
+}
+
+/// [`controller`] with the speed-normalised kinematic law's floor η set (`None`: the default):
+/// an atlas stage that ends in a hand-over runs at full speed wherever |∇φ̃| > η c r, however
+/// flat its chart's function is near a door.
+pub(crate) fn controller_with_floor(
+    robot: &RobotSpec,
+    slowdown_radius: f64,
+    floor: Option<f64>,
+) -> Result<control::RobotModel, control::ControlError> {
     Ok(match robot.model {
         RobotModel::Kinematic => {
             let law = Kinematic::new(robot.gain)?;
             match robot.speed {
                 None => law.into(),
-                Some(speed) => law
-                    .with_speed(SpeedProfile::new(speed, slowdown_radius)?)
-                    .into(),
+                Some(speed) => {
+                    let mut profile = SpeedProfile::new(speed, slowdown_radius)?;
+                    if let Some(floor) = floor {
+                        profile = profile.with_floor(floor)?;
+                    }
+                    law.with_speed(profile).into()
+                }
             }
         }
         RobotModel::Dynamic => {
