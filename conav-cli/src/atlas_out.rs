@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use conav::atlas::{Atlas, AtlasRun, AtlasSample, Switch, atlas_figure};
+use conav::atlas::{Atlas, AtlasRun, AtlasSample, atlas_figure};
 use conav::conformal::{ConformalMap, NodeCount};
 use conav::figures::{NavigationFigureParams, sphere_world_figure};
 use conav::mission::atlas::{build_atlas, plan_atlas};
@@ -266,18 +266,7 @@ fn as_atlas_run(r: &ChartedRun) -> AtlasRun {
                 chart,
             })
             .collect(),
-        switches: r
-            .handovers
-            .iter()
-            .map(|h| Switch {
-                t: h.t,
-                from: h.from,
-                to: h.to,
-                at: h.at,
-                local_goal: h.local_goal,
-                ball: h.ball,
-            })
-            .collect(),
+        switches: r.handovers.clone(),
         reached_goal: r.run.summary.reached_goal,
         final_distance: r.run.summary.final_distance,
         exponents: vec![],

@@ -559,19 +559,6 @@ pub(super) fn multi_source(
     sources: &[usize],
     limit: f64,
 ) -> Vec<f64> {
-    #[derive(PartialEq)]
-    struct Item(f64, usize);
-    impl Eq for Item {}
-    impl PartialOrd for Item {
-        fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-            Some(self.cmp(o))
-        }
-    }
-    impl Ord for Item {
-        fn cmp(&self, o: &Self) -> Ordering {
-            o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
-        }
-    }
     let mut dist = vec![f64::INFINITY; w * h];
     let mut heap = BinaryHeap::new();
     for &s in sources {
@@ -817,19 +804,6 @@ impl Merging<'_> {
         for &k in cells {
             member[k] = true;
         }
-        #[derive(PartialEq)]
-        struct Item(f64, usize);
-        impl Eq for Item {}
-        impl PartialOrd for Item {
-            fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-                Some(self.cmp(o))
-            }
-        }
-        impl Ord for Item {
-            fn cmp(&self, o: &Self) -> Ordering {
-                o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
-            }
-        }
         dist[peak] = 0.0;
         let mut heap = BinaryHeap::from([Item(0.0, peak)]);
         while let Some(Item(dk, k)) = heap.pop() {
@@ -942,5 +916,21 @@ impl Merging<'_> {
             .collect();
         let costs = parts.iter().map(|p| self.cost(p, &core)).collect();
         (out, count, costs)
+    }
+}
+
+/// A heap entry (distance, cell) of the Dijkstra sweeps: the smallest distance first, ties by
+/// the smaller cell index (a deterministic order).
+#[derive(PartialEq)]
+pub(super) struct Item(pub(super) f64, pub(super) usize);
+impl Eq for Item {}
+impl PartialOrd for Item {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Item {
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
     }
 }

@@ -17,6 +17,7 @@
 
 use super::AtlasError;
 use super::build::Atlas;
+use super::decompose::Item;
 use crate::C64;
 use crate::occupancy::CellIndex;
 use std::cmp::Ordering;
@@ -307,20 +308,6 @@ impl Atlas {
             });
         }
         Ok((at, 0.5 * best))
-    }
-}
-
-#[derive(PartialEq)]
-struct Item(f64, usize);
-impl Eq for Item {}
-impl PartialOrd for Item {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Item {
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
     }
 }
 

@@ -145,17 +145,8 @@ pub struct StageRun {
     pub first_sample: usize,
 }
 
-/// A hand-over from one chart to the next.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Handover {
-    pub t: f64,
-    pub from: usize,
-    pub to: usize,
-    pub at: C64,
-    /// The local goal whose ball was entered, and the ball's radius.
-    pub local_goal: C64,
-    pub ball: f64,
-}
+/// A hand-over from one chart to the next (the atlas runner's [`crate::atlas::Switch`]).
+pub type Handover = crate::atlas::Switch;
 
 /// One robot through an atlas: the joined run, the chart of every sample, the route and the
 /// stages.
