@@ -11,7 +11,7 @@ use anyhow::{Context, Result};
 use conav::atlas::{Atlas, AtlasRun, AtlasSample, atlas_figure};
 use conav::conformal::{ConformalMap, NodeCount};
 use conav::figures::{NavigationFigureParams, sphere_world_figure};
-use conav::mission::atlas::{build_atlas, plan_atlas};
+use conav::mission::atlas::{AtlasPlan, build_atlas, plan_atlas};
 use conav::mission::{AtlasMission, ChartedRun, Verdict};
 use conav::scene::Scene;
 use conav::transform::{EvalError, MapValue, Transformation};
@@ -36,20 +36,28 @@ pub fn obtain_world(
     saved: Option<&Path>,
     nodes: Option<usize>,
 ) -> Result<World> {
-    let Some(mut plan) = plan_atlas(scene) else {
+    let Some(plan) = plan_atlas(scene) else {
         return crate::map_cmd::obtain_map(scene, path, saved, nodes)
             .map(|m| World::Map(Box::new(m)));
     };
+    obtain_atlas(plan, path, saved, nodes).map(|a| World::Atlas(Box::new(a)))
+}
+
+/// The atlas of `plan` (the scene at `path`'s): loaded from `saved`, or built.
+pub fn obtain_atlas(
+    mut plan: AtlasPlan,
+    path: &Path,
+    saved: Option<&Path>,
+    nodes: Option<usize>,
+) -> Result<Atlas> {
     if let Some(file) = saved {
-        let atlas =
-            Atlas::load(file, &plan.grid, plan.robot_radius, &plan.params).with_context(|| {
-                format!(
-                    "loading the atlas {} for {}",
-                    file.display(),
-                    path.display()
-                )
-            })?;
-        return Ok(World::Atlas(Box::new(atlas)));
+        return plan.load(file).with_context(|| {
+            format!(
+                "loading the atlas {} for {}",
+                file.display(),
+                path.display()
+            )
+        });
     }
     if let Some(n) = nodes {
         plan.params.charts.koebe.nodes = NodeCount::Fixed(n);
@@ -62,7 +70,7 @@ pub fn obtain_world(
             path.display()
         );
     }
-    Ok(World::Atlas(Box::new(atlas)))
+    Ok(atlas)
 }
 
 /// The one-line-per-chart report of `conav map`.

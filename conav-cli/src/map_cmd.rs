@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use conav::conformal::{ConformalMap, KoebeError, KoebeParams, KoebeReport, MapError, NodeCount};
 use conav::mission::Timing;
+use conav::mission::atlas::AtlasPlan;
 use conav::scene::Scene;
 use conav::transform::BoundaryRole;
 use serde_json::{Value, json};
@@ -39,8 +40,8 @@ pub struct MapArgs {
 
 pub fn run(args: &MapArgs) -> Result<()> {
     let scene = load_scene(&args.scene)?;
-    if conav::mission::atlas::plan_atlas(&scene).is_some() {
-        return run_atlas(args, &scene);
+    if let Some(plan) = conav::mission::atlas::plan_atlas(&scene) {
+        return run_atlas(args, &scene, plan);
     }
     if let Some(dir) = &args.figure {
         let mut staged = crate::output::Staged::default();
@@ -111,7 +112,7 @@ pub fn run(args: &MapArgs) -> Result<()> {
 }
 
 /// `conav map` on a scene covered by an atlas: every chart built and reported.
-fn run_atlas(args: &MapArgs, scene: &Scene) -> Result<()> {
+fn run_atlas(args: &MapArgs, scene: &Scene, plan: AtlasPlan) -> Result<()> {
     for (flag, given) in [
         ("--figure", args.figure.is_some()),
         ("--timing", args.timing),
@@ -124,10 +125,7 @@ fn run_atlas(args: &MapArgs, scene: &Scene) -> Result<()> {
             );
         }
     }
-    let atlas = match crate::atlas_out::obtain_world(scene, &args.scene, None, args.nodes)? {
-        crate::atlas_out::World::Atlas(atlas) => atlas,
-        crate::atlas_out::World::Map(_) => anyhow::bail!("expected an atlas"),
-    };
+    let atlas = crate::atlas_out::obtain_atlas(plan, &args.scene, None, args.nodes)?;
     if let Some(file) = &args.save {
         atlas
             .save(file)

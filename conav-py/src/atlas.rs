@@ -67,7 +67,7 @@ impl Atlas {
         let lib = scene.get().inner.clone();
         let plan = plan_atlas(&lib).ok_or_else(no_plan)?;
         let atlas = py
-            .detach(|| LibAtlas::load(&path, &plan.grid, plan.robot_radius, &plan.params))
+            .detach(|| plan.load(&path))
             .map_err(|e| raise::<MapError>(&e))?;
         Ok(Atlas {
             inner: Arc::new(atlas),

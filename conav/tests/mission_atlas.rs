@@ -240,3 +240,62 @@ fn a_saved_atlas_loads_bit_for_bit_and_checks_its_grid() {
     ));
     assert!(err.contains("\"format\": \"conav-map\""), "{err}");
 }
+
+/// A build whose pieces were cut (as when a chart fails) saves its cuts; the load replays them
+/// and checks the decomposition, so the charts belong to the same pieces. A version-1 file
+/// (no cuts, no decomposition stamp) still loads.
+#[test]
+fn a_saved_atlas_replays_its_cuts_and_checks_its_decomposition() {
+    let scene = scene("harmonic", "");
+    let plan = plan_atlas(&scene).unwrap();
+    let mut decomposed = plan.decomposed.clone();
+    let before = decomposed.decomposition.pieces.len();
+    decomposed.replay(&[0]).unwrap();
+    let after = decomposed.decomposition.pieces.len();
+    assert!(after > before, "the dumbbell's room 0 was not cut");
+    let atlas =
+        conav::atlas::Atlas::build_decomposed(&plan.grid, decomposed, &plan.params).unwrap();
+    assert_eq!(atlas.splits, vec![0]);
+    assert_eq!(atlas.decomposition.pieces.len(), after);
+    let text = atlas.to_json().unwrap();
+    let loaded = plan.load_text(&text).unwrap();
+    assert_eq!(loaded.splits, vec![0]);
+    assert!(
+        loaded
+            .charts
+            .iter()
+            .any(|c| c.report.crowding_estimate.is_nan())
+    );
+    assert_eq!(loaded.decomposition.labels, atlas.decomposition.labels);
+    assert_eq!(loaded.decomposition.doors, atlas.decomposition.doors);
+    use conav::transform::Transformation;
+    for (a, b) in atlas.charts.iter().zip(&loaded.charts) {
+        assert_eq!(a.piece, b.piece);
+        let z = a.center;
+        let (x, y) = (a.map.eval(z).unwrap(), b.map.eval(z).unwrap());
+        assert_eq!((x.w, x.dw), (y.w, y.dw), "chart {}", a.piece);
+    }
+    let (s, g) = (C64::new(1.5, 1.0), C64::new(7.5, 3.0));
+    assert_eq!(atlas.route(s, g).unwrap(), loaded.route(s, g).unwrap());
+
+    let mut value: serde_json::Value = serde_json::from_str(&text).unwrap();
+    // Cuts that are not there, or a decomposition that differs, are named.
+    value["splits"] = serde_json::json!([]);
+    let err = plan.load_text(&value.to_string()).unwrap_err().to_string();
+    assert!(err.contains("another decomposition"), "{err}");
+    value["splits"] = serde_json::json!([0, 99]);
+    let err = plan.load_text(&value.to_string()).unwrap_err().to_string();
+    assert!(err.contains("piece 99"), "{err}");
+    // Version 1: the uncut atlas without the new fields.
+    let uncut = build_atlas(&plan).unwrap();
+    let mut v1: serde_json::Value = serde_json::from_str(&uncut.to_json().unwrap()).unwrap();
+    let object = v1.as_object_mut().unwrap();
+    object.remove("splits");
+    object.remove("decomposition");
+    object.insert("version".to_string(), serde_json::json!(1));
+    let loaded = plan.load_text(&v1.to_string()).unwrap();
+    assert_eq!(loaded.charts.len(), uncut.charts.len());
+    v1["version"] = serde_json::json!(3);
+    let err = plan.load_text(&v1.to_string()).unwrap_err().to_string();
+    assert!(err.contains("version 3"), "{err}");
+}

@@ -17,6 +17,58 @@ pub struct AtlasParams {
     pub charts: ChartParams,
 }
 
+/// A grid map readied for charts: specks removed, its distance transform and its
+/// decomposition — computed once and handed to [`Atlas::build_decomposed`] (a scene's atlas
+/// plan decides from it whether an atlas is needed) or to a saved atlas's load.
+#[derive(Clone, Debug)]
+pub struct Decomposed {
+    /// The map after speck removal.
+    pub grid: OccupancyGrid,
+    /// Its distance transform.
+    pub field: DistanceField,
+    pub decomposition: Decomposition,
+    /// The pieces cut in two since, in order ([`Decomposed::replay`]).
+    pub splits: Vec<usize>,
+    /// Wall time of the three steps.
+    pub seconds: f64,
+}
+
+impl Decomposed {
+    /// Removes `grid`'s specks, computes its distance transform and decomposes it for a robot
+    /// of radius `robot_radius`.
+    pub fn new(
+        grid: &OccupancyGrid,
+        robot_radius: f64,
+        params: &AtlasParams,
+    ) -> Result<Decomposed, AtlasError> {
+        let t0 = Instant::now();
+        let mut cleaned = grid.clone();
+        remove_specks(&mut cleaned, params.charts.grid.free_space.min_speck_cells);
+        let field = DistanceField::compute(&cleaned);
+        let decomposition = decompose(&field, robot_radius, &params.decompose)?;
+        Ok(Decomposed {
+            grid: cleaned,
+            field,
+            decomposition,
+            splits: Vec::new(),
+            seconds: t0.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// Cuts each piece of `splits` in two, in order ([`Decomposition::split`]), as a build
+    /// did whose charts failed; the first piece named that is not there is an error.
+    pub fn replay(&mut self, splits: &[usize]) -> Result<(), usize> {
+        for &i in splits {
+            if i >= self.decomposition.pieces.len() {
+                return Err(i);
+            }
+            self.decomposition.split(&self.field, i);
+            self.splits.push(i);
+        }
+        Ok(())
+    }
+}
+
 /// Overlapping conformal charts covering a grid map's free space.
 #[derive(Clone, Debug)]
 pub struct Atlas {
@@ -25,11 +77,14 @@ pub struct Atlas {
     /// Its distance transform.
     pub field: DistanceField,
     pub decomposition: Decomposition,
+    /// The pieces cut in two because their charts failed, in the order cut (a saved atlas
+    /// replays them at load).
+    pub splits: Vec<usize>,
     /// The charts built, in piece order ([`Chart::piece`]).
     pub charts: Vec<Chart>,
     /// The pieces whose chart could not be built, and why (never on a route).
     pub failed: Vec<AtlasError>,
-    /// Wall time of the whole build.
+    /// Wall time of the whole build (the decomposition included).
     pub build_seconds: f64,
 }
 
@@ -40,11 +95,25 @@ impl Atlas {
         robot_radius: f64,
         params: &AtlasParams,
     ) -> Result<Atlas, AtlasError> {
+        let decomposed = Decomposed::new(grid, robot_radius, params)?;
+        Atlas::build_decomposed(grid, decomposed, params)
+    }
+
+    /// Builds every chart of `grid`'s decomposition (`decomposed`, made from `grid` with the
+    /// same `params`).
+    pub fn build_decomposed(
+        grid: &OccupancyGrid,
+        decomposed: Decomposed,
+        params: &AtlasParams,
+    ) -> Result<Atlas, AtlasError> {
         let t0 = Instant::now();
-        let mut cleaned = grid.clone();
-        remove_specks(&mut cleaned, params.charts.grid.free_space.min_speck_cells);
-        let field = DistanceField::compute(&cleaned);
-        let mut decomposition = decompose(&field, robot_radius, &params.decompose)?;
+        let Decomposed {
+            grid: cleaned,
+            field,
+            mut decomposition,
+            mut splits,
+            seconds: decompose_seconds,
+        } = decomposed;
         // One piece: the unmasked map, as today (grid_workspace removes the specks itself).
         let single = decomposition.pieces.len() == 1;
         let source = if single { grid } else { &cleaned };
@@ -65,6 +134,7 @@ impl Atlas {
             let mut rebuild = Vec::new();
             for i in crowded {
                 let added = decomposition.split(&field, i);
+                splits.push(i);
                 if !added.is_empty() {
                     rebuild.push(i);
                     rebuild.extend(added);
@@ -97,9 +167,10 @@ impl Atlas {
             grid: cleaned,
             field,
             decomposition,
+            splits,
             charts,
             failed,
-            build_seconds: t0.elapsed().as_secs_f64(),
+            build_seconds: decompose_seconds + t0.elapsed().as_secs_f64(),
         })
     }
 

@@ -43,6 +43,32 @@ pub struct ChartReport {
     pub build_seconds: f64,
 }
 
+impl ChartReport {
+    /// The report of a chart whose map is `map` (termination, sweeps, best change and nodes
+    /// from the map's own report) and whose piece has the given facts.
+    pub fn new(
+        map: &ConformalMap,
+        aspect: f64,
+        crowding_estimate: f64,
+        crowding: f64,
+        clearance: f64,
+        build_seconds: f64,
+    ) -> ChartReport {
+        let r = map.report();
+        ChartReport {
+            termination: r.termination,
+            sweeps: r.sweeps,
+            best_change: r.best_change(),
+            nodes: r.nodes.clone(),
+            aspect,
+            crowding_estimate,
+            crowding,
+            clearance,
+            build_seconds,
+        }
+    }
+}
+
 /// One chart: a region, its map and where it came from.
 #[derive(Clone, Debug)]
 pub struct Chart {
@@ -211,18 +237,14 @@ pub fn build_charts(
                     message: e.to_string(),
                 })?;
             let crowding = measured_crowding(grid, decomposition, i, &map, center);
-            let r = map.report();
-            let report = ChartReport {
-                termination: r.termination,
-                sweeps: r.sweeps,
-                best_change: r.best_change(),
-                nodes: r.nodes.clone(),
-                aspect: piece.aspect,
-                crowding_estimate: piece.crowding_estimate(),
+            let report = ChartReport::new(
+                &map,
+                piece.aspect,
+                piece.crowding_estimate(),
                 crowding,
-                clearance: space.clearance,
-                build_seconds: t0.elapsed().as_secs_f64(),
-            };
+                space.clearance,
+                t0.elapsed().as_secs_f64(),
+            );
             Ok(Chart {
                 piece: i,
                 center,

@@ -59,7 +59,7 @@ pub mod run;
 pub mod samples;
 pub mod saved;
 
-pub use build::{Atlas, AtlasParams};
+pub use build::{Atlas, AtlasParams, Decomposed};
 pub use chart::{Chart, ChartParams, ChartReport};
 pub use decompose::{DecomposeParams, Decomposition, Door, Piece, decompose};
 pub use error::AtlasError;

@@ -3,9 +3,11 @@
 //!
 //! ```text
 //! {
-//!   "format": "conav-atlas", "version": 1, "generator": "conav 0.1.0",
+//!   "format": "conav-atlas", "version": 2, "generator": "conav 0.1.0",
 //!   "grid": { "width", "height", "resolution", "origin", "cells": "fnv1a64:…" },
 //!   "robot_radius": 0.2,
+//!   "splits": [3, …],                       (pieces cut because their charts failed, in order)
+//!   "decomposition": { "pieces", "doors", "labels": "fnv1a64:…" },
 //!   "charts": [ { "piece", "center", "aspect", "crowding_estimate", "crowding", "clearance",
 //!                 "build_seconds", "outer": [[re, im], …], "holes": [[[re, im], …], …],
 //!                 "map": "<the chart's saved map, conformal::saved's format, as text>" }, … ],
@@ -16,17 +18,21 @@
 //! A chart's region is stored as the Fourier coefficients c_{−K..=K} of its smooth
 //! boundaries, so the loaded region is the same geometry bit for bit and each chart map's own
 //! fingerprint check holds. Loading checks the grid (size, resolution, origin and a hash of
-//! every cell) and the robot radius against the scene's, decomposes the grid again (a fast,
-//! deterministic step: the routes need the pieces and doors) and loads every chart's map.
+//! every cell) and the robot radius against the scene's, takes the grid's decomposition (a
+//! fast, deterministic step that the scene's atlas plan has already made: the routes need the
+//! pieces and doors), replays the build's cuts, checks the result against the saved
+//! decomposition stamp (another conav may decompose differently) and loads every chart's map.
+//! Version 1 files (no cuts, no stamp) are read too. NaN numbers (a cut piece's crowding
+//! estimate) are written as null.
 
-use super::build::{Atlas, AtlasParams};
+use super::build::{Atlas, AtlasParams, Decomposed};
 use super::chart::{Chart, ChartReport};
-use super::decompose::decompose;
+use super::decompose::Decomposition;
 use super::error::AtlasError;
 use crate::C64;
 use crate::conformal::ConformalMap;
 use crate::geometry::{Region, Shape, SmoothCurve};
-use crate::occupancy::{CellIndex, DistanceField, OccupancyGrid, remove_specks};
+use crate::occupancy::{CellIndex, OccupancyGrid};
 use crate::transform::BoundaryRole;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -34,7 +40,9 @@ use std::path::{Path, PathBuf};
 /// The `format` of a saved atlas.
 pub const ATLAS_FORMAT: &str = "conav-atlas";
 /// The version written and read.
-pub const ATLAS_VERSION: u64 = 1;
+pub const ATLAS_VERSION: u64 = 2;
+/// Versions read: 1 (no `splits`, no `decomposition` stamp) and 2.
+const READ_VERSIONS: [u64; 2] = [1, 2];
 
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -44,9 +52,23 @@ struct AtlasFile {
     generator: String,
     grid: GridStamp,
     robot_radius: f64,
+    /// Pieces cut in two during the build, in order (version 2).
+    #[serde(default)]
+    splits: Vec<usize>,
+    /// The decomposition the charts belong to (version 2).
+    #[serde(default)]
+    decomposition: Option<DecompositionStamp>,
     build_seconds: f64,
     charts: Vec<ChartFile>,
     failed: Vec<FailedFile>,
+}
+
+#[derive(Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+struct DecompositionStamp {
+    pieces: usize,
+    doors: usize,
+    labels: String,
 }
 
 #[derive(Serialize, Deserialize, PartialEq)]
@@ -64,8 +86,12 @@ struct GridStamp {
 struct ChartFile {
     piece: usize,
     center: [f64; 2],
+    // NaN (a piece made by a cut has no crowding estimate) is written as null.
+    #[serde(deserialize_with = "null_as_nan")]
     aspect: f64,
+    #[serde(deserialize_with = "null_as_nan")]
     crowding_estimate: f64,
+    #[serde(deserialize_with = "null_as_nan")]
     crowding: f64,
     clearance: f64,
     build_seconds: f64,
@@ -102,6 +128,11 @@ pub enum SavedAtlasError {
     Chart { chart: usize, message: String },
     #[error("the saved atlas's grid decomposes differently now: {0}")]
     Decompose(AtlasError),
+    #[error(
+        "the atlas was saved for another decomposition of this map ({saved}); this conav \
+         decomposes it into {here}: build it again"
+    )]
+    OtherDecomposition { saved: String, here: String },
 }
 
 impl Atlas {
@@ -163,6 +194,8 @@ impl Atlas {
             generator: format!("conav {}", env!("CARGO_PKG_VERSION")),
             grid: stamp(&self.grid),
             robot_radius: self.decomposition.robot_radius,
+            splits: self.splits.clone(),
+            decomposition: Some(decomposition_stamp(&self.decomposition)),
             build_seconds: self.build_seconds,
             charts,
             failed,
@@ -197,12 +230,22 @@ impl Atlas {
         robot_radius: f64,
         params: &AtlasParams,
     ) -> Result<Atlas, SavedAtlasError> {
+        let decomposed =
+            Decomposed::new(grid, robot_radius, params).map_err(SavedAtlasError::Decompose)?;
+        Atlas::load_decomposed(path, decomposed)
+    }
+
+    /// Reads an atlas saved for the map `decomposed` was made from (see [`Atlas::load`]).
+    pub fn load_decomposed(
+        path: impl AsRef<Path>,
+        decomposed: Decomposed,
+    ) -> Result<Atlas, SavedAtlasError> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|source| SavedAtlasError::Io {
             path: path.to_path_buf(),
             source,
         })?;
-        Atlas::from_json(&text, grid, robot_radius, params)
+        Atlas::from_json_decomposed(&text, decomposed)
     }
 
     /// An atlas from saved-atlas text (see [`Atlas::load`]).
@@ -211,6 +254,16 @@ impl Atlas {
         grid: &OccupancyGrid,
         robot_radius: f64,
         params: &AtlasParams,
+    ) -> Result<Atlas, SavedAtlasError> {
+        let decomposed =
+            Decomposed::new(grid, robot_radius, params).map_err(SavedAtlasError::Decompose)?;
+        Atlas::from_json_decomposed(text, decomposed)
+    }
+
+    /// An atlas from saved-atlas text for the map `decomposed` was made from.
+    pub fn from_json_decomposed(
+        text: &str,
+        decomposed: Decomposed,
     ) -> Result<Atlas, SavedAtlasError> {
         let value: serde_json::Value = serde_json::from_str(text)
             .map_err(|e| SavedAtlasError::Format(format!("JSON: {e}")))?;
@@ -229,30 +282,48 @@ impl Atlas {
         }
         let file: AtlasFile =
             serde_json::from_value(value).map_err(|e| SavedAtlasError::Format(e.to_string()))?;
-        if file.version != ATLAS_VERSION {
+        if !READ_VERSIONS.contains(&file.version) {
             return Err(SavedAtlasError::Format(format!(
-                "version {}, this conav reads version {ATLAS_VERSION}",
+                "version {}, this conav reads versions {READ_VERSIONS:?}",
                 file.version
             )));
         }
-        let mut cleaned = grid.clone();
-        remove_specks(&mut cleaned, params.charts.grid.free_space.min_speck_cells);
-        let here = stamp(&cleaned);
+        let mut decomposed = decomposed;
+        let here = stamp(&decomposed.grid);
         if file.grid != here {
             return Err(SavedAtlasError::OtherGrid {
                 saved: describe(&file.grid),
                 here: describe(&here),
             });
         }
+        let robot_radius = decomposed.decomposition.robot_radius;
         if file.robot_radius != robot_radius {
             return Err(SavedAtlasError::OtherRadius {
                 saved: file.robot_radius,
                 here: robot_radius,
             });
         }
-        let field = DistanceField::compute(&cleaned);
-        let decomposition = decompose(&field, robot_radius, &params.decompose)
-            .map_err(SavedAtlasError::Decompose)?;
+        decomposed.replay(&file.splits).map_err(|piece| {
+            SavedAtlasError::Format(format!(
+                "\"splits\" names piece {piece}, which is not there"
+            ))
+        })?;
+        let Decomposed {
+            grid: cleaned,
+            field,
+            decomposition,
+            splits,
+            ..
+        } = decomposed;
+        if let Some(saved) = &file.decomposition {
+            let here = decomposition_stamp(&decomposition);
+            if *saved != here {
+                return Err(SavedAtlasError::OtherDecomposition {
+                    saved: describe_decomposition(saved),
+                    here: describe_decomposition(&here),
+                });
+            }
+        }
         let charts = file
             .charts
             .iter()
@@ -285,18 +356,14 @@ impl Atlas {
                 .map_err(|e| fail(e.to_string()))?;
                 let map =
                     ConformalMap::from_json(&c.map, &region).map_err(|e| fail(e.to_string()))?;
-                let r = map.report();
-                let report = ChartReport {
-                    termination: r.termination,
-                    sweeps: r.sweeps,
-                    best_change: r.best_change(),
-                    nodes: r.nodes.clone(),
-                    aspect: c.aspect,
-                    crowding_estimate: c.crowding_estimate,
-                    crowding: c.crowding,
-                    clearance: c.clearance,
-                    build_seconds: c.build_seconds,
-                };
+                let report = ChartReport::new(
+                    &map,
+                    c.aspect,
+                    c.crowding_estimate,
+                    c.crowding,
+                    c.clearance,
+                    c.build_seconds,
+                );
                 Ok(Chart {
                     piece: c.piece,
                     center: C64::new(c.center[0], c.center[1]),
@@ -323,6 +390,7 @@ impl Atlas {
             grid: cleaned,
             field,
             decomposition,
+            splits,
             charts,
             failed,
             build_seconds: file.build_seconds,
@@ -356,6 +424,35 @@ fn stamp(grid: &OccupancyGrid) -> GridStamp {
         origin: [grid.origin().re, grid.origin().im],
         cells: format!("fnv1a64:{hash:016x}"),
     }
+}
+
+/// A number written as null because it was NaN.
+fn null_as_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
+/// The pieces, doors and an FNV-1a hash of every cell's piece label.
+fn decomposition_stamp(d: &Decomposition) -> DecompositionStamp {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for label in &d.labels {
+        let v = label.map_or(u64::MAX, u64::from);
+        for byte in v.to_le_bytes() {
+            hash ^= u64::from(byte);
+            hash = hash.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    DecompositionStamp {
+        pieces: d.pieces.len(),
+        doors: d.doors.len(),
+        labels: format!("fnv1a64:{hash:016x}"),
+    }
+}
+
+fn describe_decomposition(s: &DecompositionStamp) -> String {
+    format!(
+        "{} pieces, {} doors, labels {}",
+        s.pieces, s.doors, s.labels
+    )
 }
 
 fn describe(s: &GridStamp) -> String {

@@ -23,18 +23,19 @@ use super::outcome::{RobotRun, RunSummary};
 use super::params::{MissionParams, exponent_from_spec};
 use super::plan::controller_with_floor;
 use crate::C64;
-use crate::atlas::{Atlas, AtlasError, AtlasParams, Route, decompose};
+use crate::atlas::{Atlas, AtlasError, AtlasParams, Decomposed, Route, SavedAtlasError};
 use crate::conformal::{ConformalMap, NodeCount};
 use crate::control::Pose;
 use crate::navigation::{
     CriticalPointParams, CriticalPointReport, FunctionKind, PulledBack, check_critical_points,
     choose_exponent,
 };
-use crate::occupancy::{DistanceField, OccupancyGrid, rasterize, remove_specks};
+use crate::occupancy::{OccupancyGrid, rasterize};
 use crate::scene::{AtlasChoice, RobotSpec, Scene};
 use crate::sim::{Flow, Progress, RunRecord, Sample, SimParams, Simulator, Start, StopReason};
 use crate::transform::Transformation;
 use rayon::prelude::*;
+use std::path::Path;
 
 /// Exponents tried on a chart whose critical-point check fails with the scene's k, smallest
 /// first (only those above the scene's k).
@@ -47,8 +48,32 @@ pub struct AtlasPlan {
     pub grid: OccupancyGrid,
     pub robot_radius: f64,
     pub params: AtlasParams,
-    /// Pieces of the decomposition (more than one, or there would be no plan).
-    pub pieces: usize,
+    /// The grid cleaned, its distance transform and its decomposition (more than one piece,
+    /// or there would be no plan), handed to the build or the load.
+    pub decomposed: Decomposed,
+}
+
+impl AtlasPlan {
+    /// Pieces of the decomposition.
+    pub fn pieces(&self) -> usize {
+        self.decomposed.decomposition.pieces.len()
+    }
+
+    /// Builds the atlas of the plan.
+    pub fn build(&self) -> Result<Atlas, AtlasError> {
+        Atlas::build_decomposed(&self.grid, self.decomposed.clone(), &self.params)
+    }
+
+    /// Loads the plan's atlas saved in `path` (checked against the plan's grid, robot radius
+    /// and decomposition).
+    pub fn load(&self, path: impl AsRef<Path>) -> Result<Atlas, SavedAtlasError> {
+        Atlas::load_decomposed(path, self.decomposed.clone())
+    }
+
+    /// The plan's atlas from saved-atlas text (see [`AtlasPlan::load`]).
+    pub fn load_text(&self, text: &str) -> Result<Atlas, SavedAtlasError> {
+        Atlas::from_json_decomposed(text, self.decomposed.clone())
+    }
 }
 
 /// Cells across the longer side of a workspace given by curves (formula shapes, polygons,
@@ -99,23 +124,20 @@ pub fn plan_atlas(scene: &Scene) -> Option<AtlasPlan> {
             (rasterize(&scene.region, resolution), resolution)
         }
     };
-    let mut cleaned = grid.clone();
-    remove_specks(&mut cleaned, params.charts.grid.free_space.min_speck_cells);
-    let field = DistanceField::compute(&cleaned);
-    let pieces = decompose(&field, robot_radius, &params.decompose)
-        .map(|d| d.pieces.len())
-        .unwrap_or(1);
-    (pieces > 1).then_some(AtlasPlan {
+    // A decomposition that fails (no free space for the robot) leaves the scene to one map,
+    // whose own checks name the problem.
+    let decomposed = Decomposed::new(&grid, robot_radius, &params).ok()?;
+    (decomposed.decomposition.pieces.len() > 1).then_some(AtlasPlan {
         grid,
         robot_radius,
         params,
-        pieces,
+        decomposed,
     })
 }
 
-/// Builds the atlas of a plan.
+/// Builds the atlas of a plan ([`AtlasPlan::build`]).
 pub fn build_atlas(plan: &AtlasPlan) -> Result<Atlas, AtlasError> {
-    Atlas::build(&plan.grid, plan.robot_radius, &plan.params)
+    plan.build()
 }
 
 /// The navigation function of one stage: chart, local goal, φ∘T and its check.
