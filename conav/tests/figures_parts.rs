@@ -39,6 +39,15 @@ fn robot_labels_name_model_parameters_and_start() {
         robot_label(&heavy, true),
         "dynamic λ = 3.2, m = 2.5 from (1, −0.6)"
     );
+    // A computed start (an atlas stage's hand-over point) is shown to three decimals.
+    let handed_over = RobotSpec {
+        start: C64::new(-4.15893167712214, -0.0000298),
+        ..k
+    };
+    assert_eq!(
+        robot_label(&handed_over, true),
+        "kinematic from (−4.159, 0)"
+    );
 }
 
 #[test]

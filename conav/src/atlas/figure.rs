@@ -21,14 +21,9 @@ pub fn atlas_figure(
     width_px: u32,
 ) -> Result<Figure, PlotError> {
     let grid = &atlas.grid;
-    let (w, h) = (grid.width() as f64, grid.height() as f64);
-    let corners = [
-        C64::new(0.0, 0.0),
-        C64::new(w, 0.0),
-        C64::new(0.0, h),
-        C64::new(w, h),
-    ];
-    let bounds = Bounds::around(corners.map(|q| grid.from_grid(q)), grid.resolution())?;
+    // The known cells only: a SLAM map's image is mostly unknown space around the building.
+    let (lo, hi) = crate::figures::cells::known_extent(grid);
+    let bounds = Bounds::around([lo, hi], grid.resolution())?;
     let mut fig = Figure::new(bounds, width_px).title(format!(
         "atlas: {} charts, {} doors",
         atlas.charts.len(),

@@ -152,9 +152,11 @@ pub(crate) fn number(x: f64) -> String {
     format!("{x}").replace('-', "−")
 }
 
-/// A point as "(x, y)".
+/// A point as "(x, y)", each coordinate to at most three decimals (a start typed in a scene
+/// shows as typed; a computed one, such as an atlas stage's hand-over point, is rounded).
 pub(crate) fn point(z: C64) -> String {
-    format!("({}, {})", number(z.re), number(z.im))
+    let short = |x: f64| number((x * 1000.0).round() / 1000.0 + 0.0);
+    format!("({}, {})", short(z.re), short(z.im))
 }
 
 /// A legend text for a robot: its model and the parameters that distinguish it ("kinematic",

@@ -212,11 +212,20 @@ impl Verdict {
     }
 }
 
+/// `v` to four decimals, without the sign of a value that rounds to zero ("-0.0000").
+fn fixed4(v: f64) -> String {
+    let text = format!("{v:.4}");
+    match text.strip_prefix('-') {
+        Some(rest) if rest.bytes().all(|b| b == b'0' || b == b'.') => rest.to_string(),
+        _ => text,
+    }
+}
+
 impl std::fmt::Display for Verdict {
     /// How the run ended, with its numbers ("stopped at a spurious minimum of φ∘T at (…)").
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let (x, y) = (self.position.re, self.position.im);
-        let at = format!("at ({x:.4}, {y:.4}), {:.3e} from the goal", self.distance);
+        let (x, y) = (fixed4(self.position.re), fixed4(self.position.im));
+        let at = format!("at ({x}, {y}), {:.3e} from the goal", self.distance);
         match self.ending {
             Ending::Arrived => write!(f, "reached the goal at t = {}", self.time),
             Ending::TimeLimit => write!(
@@ -235,13 +244,17 @@ impl std::fmt::Display for Verdict {
             ),
             Ending::Saddle { w } => write!(
                 f,
-                "stalled at a saddle of φ∘T {at} (T(x) = ({:.4}, {:.4})) at t = {:.4}",
-                w.re, w.im, self.time
+                "stalled at a saddle of φ∘T {at} (T(x) = ({}, {})) at t = {:.4}",
+                fixed4(w.re),
+                fixed4(w.im),
+                self.time
             ),
             Ending::SpuriousMinimum { w } => write!(
                 f,
-                "stalled at a spurious minimum of φ∘T {at} (T(x) = ({:.4}, {:.4})) at t = {:.4}",
-                w.re, w.im, self.time
+                "stalled at a spurious minimum of φ∘T {at} (T(x) = ({}, {})) at t = {:.4}",
+                fixed4(w.re),
+                fixed4(w.im),
+                self.time
             ),
             Ending::StepLimit => write!(f, "ran out of steps {at} at t = {:.4}", self.time),
             Ending::Cancelled => write!(f, "was cancelled {at} at t = {:.4}", self.time),
@@ -301,7 +314,16 @@ fn round_up(t: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::round_up;
+    use super::{fixed4, round_up};
+
+    #[test]
+    fn fixed4_drops_the_sign_of_zero_only() {
+        assert_eq!(fixed4(-0.00001), "0.0000");
+        assert_eq!(fixed4(-0.0), "0.0000");
+        assert_eq!(fixed4(-0.00007), "-0.0001");
+        assert_eq!(fixed4(-2.5), "-2.5000");
+        assert_eq!(fixed4(3.0), "3.0000");
+    }
 
     #[test]
     fn round_up_keeps_the_bound() {
