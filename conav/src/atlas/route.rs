@@ -273,31 +273,43 @@ impl Atlas {
     /// through door `door`.
     fn hand_over(&self, p: usize, q: usize, door: usize) -> Result<(C64, f64), AtlasError> {
         let d = &self.decomposition.doors[door];
-        let grid = &self.grid;
-        let res = grid.resolution();
+        let res = self.grid.resolution();
         let reach = (2.0 * d.clearance).max(4.0 * res);
-        let m = grid.to_grid(d.midpoint);
-        let span = (reach / res).ceil() as isize;
-        let (mut best, mut at) = (0.0f64, d.midpoint);
-        for dr in -span..=span {
-            for dc in -span..=span {
-                let (row, col) = (m.im.floor() as isize + dr, m.re.floor() as isize + dc);
-                if row < 0
-                    || col < 0
-                    || row >= grid.height() as isize
-                    || col >= grid.width() as isize
-                {
-                    continue;
-                }
-                let z = grid.cell_center(CellIndex::new(row as usize, col as usize));
-                if (z - d.midpoint).norm() > reach {
-                    continue;
-                }
-                let c = self.charts[p].clearance(z).min(self.charts[q].clearance(z));
-                if c > best {
-                    (best, at) = (c, z);
+        // The depth in both charts is a minimum of distances, so 1-Lipschitz: a lattice of
+        // spacing h over the disc of radius `reach` about the door finds a point within h of
+        // the deepest, and lattices of half the spacing about the best point so far refine it
+        // down to a cell (a few hundred depth evaluations where every cell of the disc cost
+        // tens of thousands on wide doors).
+        let depth = |z: C64| {
+            if (z - d.midpoint).norm() > reach {
+                return 0.0;
+            }
+            self.charts[p].clearance(z).min(self.charts[q].clearance(z))
+        };
+        // The deepest of the (2·span + 1)² lattice points about `center`, or `from` if deeper.
+        let search = |from: (f64, C64), center: C64, span: i32, step: f64| {
+            let mut found = from;
+            for i in -span..=span {
+                for j in -span..=span {
+                    let z = center + C64::new(f64::from(i) * step, f64::from(j) * step);
+                    let c = depth(z);
+                    if c > found.0 {
+                        found = (c, z);
+                    }
                 }
             }
+            found
+        };
+        let mut step = (reach / HANDOVER_LATTICE).max(res);
+        let (mut best, mut at) = search(
+            (depth(d.midpoint), d.midpoint),
+            d.midpoint,
+            (reach / step).ceil() as i32,
+            step,
+        );
+        while step > res {
+            step = (0.5 * step).max(res);
+            (best, at) = search((best, at), at, 2, step);
         }
         if best < 0.5 * res {
             return Err(AtlasError::ShallowOverlap {
@@ -310,6 +322,9 @@ impl Atlas {
         Ok((at, 0.5 * best))
     }
 }
+
+/// Lattice spacings per search radius in the coarsest search for a hand-over point.
+const HANDOVER_LATTICE: f64 = 8.0;
 
 /// A max-heap entry of the widest-path search.
 #[derive(PartialEq)]
