@@ -99,3 +99,38 @@ fn office_map_robots_keep_the_robot_radius_from_every_occupied_cell() {
         "a robot came within {worst} of an occupied cell"
     );
 }
+
+/// The shipped 50 m nav2 warehouse: at the default smoothing (4 cells of 3 cm) its one region
+/// needs more Fourier terms than the engine resolves. With an atlas (the default for grid
+/// maps; each chart traces its own, shorter contours) that region only checks the goal and
+/// the starts, so it is traced wider; with `atlas = "off"` (one map of that very region) the
+/// error says which setting to raise, and a smoothing the scene sets is kept.
+#[test]
+fn a_large_map_traces_its_check_region_wider_only_when_an_atlas_covers_it() {
+    use conav::scene::Scene;
+    let dir = std::path::PathBuf::from(format!(
+        "{}/../scenes/maps/nav2-warehouse",
+        env!("CARGO_MANIFEST_DIR")
+    ));
+    let text = |extra: &str| {
+        format!(
+            "[workspace]\noccupancy_map = \"warehouse.yaml\"\nrobot_radius = 0.25\n{extra}\n\
+             [navigation]\ngoal = [-12.9, 21.6]\n"
+        )
+    };
+    let scene = Scene::from_toml_str_in(&text(""), "warehouse", &dir).unwrap();
+    let default = 4.0 * 0.03;
+    let used = scene.occupancy.as_ref().unwrap().smoothing;
+    assert!(
+        used >= 2.0 * default - 1e-12 && used <= 8.0 * default + 1e-12,
+        "smoothing {used}"
+    );
+    let err = Scene::from_toml_str_in(&text("atlas = \"off\""), "warehouse", &dir)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("raise workspace.smoothing"), "{err}");
+    let err = Scene::from_toml_str_in(&text("smoothing = 0.12"), "warehouse", &dir)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("raise workspace.smoothing"), "{err}");
+}

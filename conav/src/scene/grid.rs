@@ -4,13 +4,18 @@
 //! ([`crate::occupancy::grid_workspace`]), and those become the scene's [`Region`].
 
 use super::error::SceneProblem;
-use super::spec::{OpenBorderName, WorkspaceTable};
+use super::spec::{AtlasName, OpenBorderName, WorkspaceTable};
 use crate::C64;
 use crate::geometry::Region;
 use crate::occupancy::{
-    FreeSpaceParams, GridParams, GridWorkspace, OccupancyGrid, OpenBorder, grid_workspace,
+    DEFAULT_SMOOTHING_CELLS, FreeSpaceParams, GridParams, GridWorkspace, OccupancyError,
+    OccupancyGrid, OpenBorder, grid_workspace,
 };
 use std::path::Path;
+
+/// Doublings of the default smoothing tried for a grid scene's one region when an atlas may
+/// cover the map (see [`grid_region_of`]).
+pub const WIDER_SMOOTHING_STEPS: usize = 3;
 
 /// The region of the grid map at `map` for a robot of radius `robot_radius` (0: a point),
 /// holding every named seed point.
@@ -39,12 +44,29 @@ pub(crate) fn grid_region_of(
     robot_radius: f64,
     seeds: &[(String, C64)],
 ) -> Result<(Region, GridWorkspace), SceneProblem> {
-    let params = grid_params(workspace)?;
+    let mut params = grid_params(workspace)?;
     let describe = |error| SceneProblem::Occupancy {
         map: map.to_string(),
         error,
     };
-    let space = grid_workspace(grid, robot_radius, seeds, &params).map_err(describe)?;
+    // A large map whose contours need more Fourier terms than the engine resolves at the
+    // default smoothing: with an atlas (each chart traces its own piece, much shorter
+    // contours) this one region only checks the seeds, so it is traced wider, as many times
+    // as needed up to WIDER_SMOOTHING_STEPS doublings. A smoothing the scene sets is kept.
+    let widen = workspace.smoothing.is_none() && !matches!(workspace.atlas, Some(AtlasName::Off));
+    let mut traced = grid_workspace(grid, robot_radius, seeds, &params);
+    for _ in 0..WIDER_SMOOTHING_STEPS {
+        match &traced {
+            Err(OccupancyError::Smoothing { .. }) if widen => {}
+            _ => break,
+        }
+        let used = params
+            .smoothing
+            .unwrap_or(DEFAULT_SMOOTHING_CELLS * grid.resolution());
+        params.smoothing = Some(2.0 * used);
+        traced = grid_workspace(grid, robot_radius, seeds, &params);
+    }
+    let space = traced.map_err(describe)?;
     let region = space
         .region("occupancy contour")
         .map_err(SceneProblem::Geometry)?;
