@@ -40,17 +40,23 @@
 //!    neighbour behind their widest door first, whatever the cost; behind no door, they are
 //!    dropped (their cells are not in the robot's free space).
 //!
-//! 4. **One chart when one serves** — if steps 1–3 leave several pieces, the harmonic
-//!    crowding estimate of a single chart for the connected free space around the largest
-//!    clearance ([`super::crowding`]: the harmonic measure of a disc about that centre, at the
-//!    cores of the pieces) decides: at least `min_single_crowding` (default
-//!    [`DEFAULT_MIN_SINGLE_CROWDING`]) makes that component one piece.
+//! 4. **One chart when one serves** — if steps 1–3 leave several pieces, the connected free
+//!    space around the largest clearance becomes one piece when one chart serves it: its
+//!    crowding estimate ([`super::crowding`]: the harmonic measure of a disc about that
+//!    centre, free-standing obstacles floating, read as min |T′| / |T′(z_c)| over the cores of
+//!    the pieces) is at least `min_single_crowding` (default [`DEFAULT_MIN_SINGLE_CROWDING`]),
+//!    and its boundary is at most `max_single_boundary` cell sides long (default
+//!    [`DEFAULT_MAX_SINGLE_BOUNDARY`]; the build time of one map grows with its node count,
+//!    about 1.5 nodes per cell side, faster than that of the small charts built in parallel).
+//!    Both are reported ([`Decomposition::single_chart_crowding`],
+//!    [`Decomposition::single_chart_boundary`]).
 //!
 //! Each cell's [`Piece::aspect`] and crowding cost are reported; doors between cells are the
 //! adjacent cell pairs with the highest saddle ([`Door`]). A workspace with one cell is served
 //! by one chart.
 
 use super::AtlasError;
+use super::crowding::{HarmonicMeasure, Obstacles};
 use crate::C64;
 use crate::occupancy::{CellIndex, DistanceField, OccupancyGrid};
 use std::cmp::Ordering;
@@ -73,9 +79,12 @@ pub struct DecomposeParams {
     /// Pieces whose crowding cost exceeds this are cut into bands of half this cost from their
     /// peak (step 2b of the module doc: dead-end channels, which have no saddle to cut at).
     pub cut_cost: f64,
-    /// One chart for the whole connected free space when its harmonic crowding estimate
-    /// ([`super::crowding`]) is at least this (step 4 of the module doc); above 1: never.
+    /// One chart for the whole connected free space when its crowding estimate (min |T′| /
+    /// |T′(z_c)|, [`super::crowding`]) is at least this (step 4 of the module doc); above 1:
+    /// never.
     pub min_single_crowding: f64,
+    /// … and its boundary is at most this many cell sides long (step 4; ∞: any length).
+    pub max_single_boundary: f64,
 }
 
 /// Default largest crowding cost of a merged piece: a crowding estimate e^{−π·1.6} ≈ 6.6e-3.
@@ -89,13 +98,33 @@ pub const DEFAULT_MAX_COST: f64 = 1.6;
 /// every chart of cost up to 4 built to 1e-13 (the hospital wing's corridor pieces).
 pub const DEFAULT_CUT_COST: f64 = 5.0;
 
-/// Default [`DecomposeParams::min_single_crowding`]. Why: measured (harmonic estimate) on the
-/// crowding family Ω_L rasterised at 2 cm: 7.5e-4 at L = 3 (one chart builds to 1e-13 and
-/// T′ keeps 12 digits there), 7.4e-6 at L = 4; the dumbbell (two rooms, one 0.9 m door)
-/// 5.1e-5, which should stay two charts. The estimate is conservative on real maps: it
-/// gives 3e-7 for the TurtleBot3 world, whose single map builds (so that map still gets
-/// several charts).
-pub const DEFAULT_MIN_SINGLE_CROWDING: f64 = 1e-4;
+/// Default [`DecomposeParams::min_single_crowding`]: one chart when |T′| is estimated to keep
+/// within three digits of its value at the centre everywhere in the cores (T′ then keeps 13
+/// digits, its error being ε in absolute terms). Calibrated against the single maps built
+/// (one chart centred at the largest clearance, `tests/atlas_onechart.rs`, ignored test
+/// `single_chart_table`; estimate → what the map did):
+///
+/// ```text
+/// Ω_L, 2 cm, r = 5 cm   L = 3: 2.7e-3 → builds, min |T′|/|T′(c)| 1.1e-3, arrives
+///                       L = 4: 2.7e-5 → builds, 9.6e-6 (several charts: atlas_switching)
+///                       L = 6: 4.2e-9 → builds, 1.3e-9, the robot does not arrive
+/// dumbbell (0.9 m door)        1.6e-4 → builds (two charts by design: one per room)
+/// lse-arena                    3.0e-6 → builds, 2 of 3 robots arrive
+/// three rooms                  5.9e-10 → fails in sweep 2
+/// hospital wing                0      → fails in sweep 2
+/// office                       2.8e-2 → builds to 3e-14 in 14 sweeps, 4 of 4 arrive
+/// TurtleBot3 world             6.7e-2 → builds to 5e-14 in 7 sweeps, 0.6 s, 4 of 4 arrive
+/// ```
+///
+/// The old measure (u = 0 on the obstacles, min u over the cores) gave 3e-7 on the TurtleBot3
+/// world and 3e-6 on the office; the threshold sits between the dumbbell and Ω_3.
+pub const DEFAULT_MIN_SINGLE_CROWDING: f64 = 1e-3;
+
+/// Default [`DecomposeParams::max_single_boundary`]: 2000 cell sides (about 3000 nodes).
+/// Why: the single maps of the TurtleBot3 world (800 cell sides) and the office (1540) build
+/// in 0.6 s and 3 s; the depot (4700, 29 obstacles; estimate 6.2e-3) took 42 s as one map
+/// and its robots among the shelves did not arrive, against a 10 s target for its atlas.
+pub const DEFAULT_MAX_SINGLE_BOUNDARY: f64 = 2000.0;
 
 /// Basins meeting at a saddle above this fraction of the smaller peak always merge: the smaller
 /// one is a bump of the clearance field, not a room.
@@ -110,6 +139,7 @@ impl Default for DecomposeParams {
             max_cost: DEFAULT_MAX_COST,
             cut_cost: DEFAULT_CUT_COST,
             min_single_crowding: DEFAULT_MIN_SINGLE_CROWDING,
+            max_single_boundary: DEFAULT_MAX_SINGLE_BOUNDARY,
         }
     }
 }
@@ -155,9 +185,12 @@ pub struct Decomposition {
     pub pieces: Vec<Piece>,
     pub doors: Vec<Door>,
     pub robot_radius: f64,
-    /// The harmonic crowding estimate of one chart for the connected free space around the
-    /// largest clearance (step 4 of the module doc; NaN when steps 1–3 gave one piece).
+    /// The crowding estimate min |T′| / |T′(z_c)| of one chart for the connected free space
+    /// around the largest clearance (step 4 of the module doc; NaN when steps 1–3 gave one
+    /// piece).
     pub single_chart_crowding: f64,
+    /// That free space's boundary length in cell sides (step 4; NaN as above).
+    pub single_chart_boundary: f64,
 }
 
 impl Decomposition {
@@ -293,6 +326,20 @@ pub fn decompose(
         mc >= 0.0 && mc.is_finite(),
         "must be finite and ≥ 0",
     )?;
+    let ms = params.min_single_crowding;
+    check(
+        "min_single_crowding",
+        ms,
+        ms >= 0.0 && ms.is_finite(),
+        "must be finite and ≥ 0 (above 1: never one chart)",
+    )?;
+    let mb = params.max_single_boundary;
+    check(
+        "max_single_boundary",
+        mb,
+        mb >= 0.0,
+        "must be ≥ 0 cell sides (∞: any length)",
+    )?;
     let grid = field.grid();
     let (w, h, res) = (grid.width(), grid.height(), grid.resolution());
     let d: Vec<f64> = (0..w * h)
@@ -324,10 +371,13 @@ pub fn decompose(
         (labels, count, costs)
     };
     let mut single_chart_crowding = f64::NAN;
+    let mut single_chart_boundary = f64::NAN;
     if count > 1 {
         let (est, component) = merging.single_chart(&labels, count, &feasible);
         single_chart_crowding = est;
-        if est >= params.min_single_crowding {
+        single_chart_boundary = super::crowding::boundary_length(&component, w, h) as f64;
+        if est >= params.min_single_crowding && single_chart_boundary <= params.max_single_boundary
+        {
             let mut compact: HashMap<u32, u32> = HashMap::new();
             let mut new_costs = Vec::new();
             for (k, l) in labels.iter_mut().enumerate() {
@@ -381,6 +431,7 @@ pub fn decompose(
         doors,
         robot_radius,
         single_chart_crowding,
+        single_chart_boundary,
     })
 }
 
@@ -745,8 +796,8 @@ impl Merging<'_> {
         (out, compact.len(), costs)
     }
 
-    /// The harmonic crowding estimate of one chart for the connected free space around the
-    /// cell of largest clearance, and that component's cells.
+    /// The crowding estimate of one chart for the connected free space around the cell of
+    /// largest clearance (step 4 of the module doc), and that component's cells.
     fn single_chart(
         &self,
         labels: &[Option<u32>],
@@ -773,7 +824,17 @@ impl Merging<'_> {
             })
             .collect();
         let rho = 0.5 * self.width(peak) / self.res;
-        let est = super::crowding::harmonic_crowding(&component, &core, self.w, self.h, peak, rho);
+        let est = match HarmonicMeasure::solve(
+            &component,
+            self.w,
+            self.h,
+            peak,
+            rho,
+            Obstacles::Floating,
+        ) {
+            Some(u) => u.derivative_estimate(&core, &|k| self.width(k), self.res),
+            None => f64::NAN,
+        };
         (est, component)
     }
 
