@@ -375,13 +375,13 @@ fn single_chart_table() {
     }
 }
 
-/// Where the estimates are smallest, against the single map's |T′| there.
+/// Where u / c is smallest (where the estimate is taken), against the single map's |T′| there
+/// (`ONECHART_CASES` = office, dumbbell, lse; the TurtleBot3 world otherwise).
 #[test]
 #[ignore]
 fn where_the_estimate_is_smallest() {
     use conav::atlas::crowding::HarmonicMeasure;
     use conav::occupancy::CellIndex;
-    let p = C64::new;
     let case = std::env::var("ONECHART_CASES").unwrap_or("maps/turtlebot3-world".into());
     let (grid, radius) = match case.as_str() {
         "office" => (scene_map("office").unwrap(), 0.15),
@@ -461,7 +461,6 @@ fn where_the_estimate_is_smallest() {
             dec.labels[k]
         );
     }
-    let _ = p;
 }
 
 /// The obstacles (8-connected blocked components off the grid's border) next to the free

@@ -122,8 +122,10 @@ pub const DEFAULT_MIN_SINGLE_CROWDING: f64 = 1e-3;
 
 /// Default [`DecomposeParams::max_single_boundary`]: 2000 cell sides (about 3000 nodes).
 /// Why: the single maps of the TurtleBot3 world (800 cell sides) and the office (1540) build
-/// in 0.6 s and 3 s; the depot (4700, 29 obstacles; estimate 6.2e-3) took 42 s as one map
-/// and its robots among the shelves did not arrive, against a 10 s target for its atlas.
+/// in 0.6 s and 3 s; the depot (4700, 29 obstacles; estimate 6.2e-3) took 42 s as one map in
+/// the first trial of the real maps (a frame added, the default centre) and its robots among
+/// the shelves did not arrive, against a 10 s target for its atlas. Counted on the grid, so a
+/// workspace of curves rasterised at 400 cells across with many obstacles may exceed it.
 pub const DEFAULT_MAX_SINGLE_BOUNDARY: f64 = 2000.0;
 
 /// Basins meeting at a saddle above this fraction of the smaller peak always merge: the smaller
