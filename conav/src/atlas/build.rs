@@ -1,8 +1,10 @@
-//! [`Atlas`]: a grid map's free space decomposed, its charts built, and the chart lookup.
+//! [`Atlas`]: a grid map's free space decomposed, its charts built, and the chart lookup
+//! (through the [`ChartIndex`] of its grid cells).
 
 use super::AtlasError;
 use super::chart::{Chart, ChartParams, build_charts};
 use super::decompose::{DecomposeParams, Decomposition, decompose};
+use super::index::{ChartIndex, Cover};
 use crate::C64;
 use crate::occupancy::{DistanceField, OccupancyGrid, remove_specks};
 use std::time::Instant;
@@ -29,6 +31,8 @@ pub struct Atlas {
     pub charts: Vec<Chart>,
     /// The pieces whose chart could not be built, and why (never on a route).
     pub failed: Vec<AtlasError>,
+    /// Per grid cell, the charts that can hold its points (the chart lookup's index).
+    pub index: ChartIndex,
     /// Wall time of the whole build.
     pub build_seconds: f64,
 }
@@ -93,12 +97,14 @@ impl Atlas {
         if charts.is_empty() {
             return Err(failed.swap_remove(0));
         }
+        let index = ChartIndex::build(&cleaned, &charts);
         Ok(Atlas {
             grid: cleaned,
             field,
             decomposition,
             charts,
             failed,
+            index,
             build_seconds: t0.elapsed().as_secs_f64(),
         })
     }
@@ -108,14 +114,45 @@ impl Atlas {
         self.charts.len() == 1
     }
 
-    /// The charts whose open region holds `z`, with `z`'s clearance in each.
+    /// The charts whose open region holds `z`, with `z`'s clearance in each, in chart order.
+    /// Only the candidates of `z`'s grid cell are tested ([`ChartIndex`]); a point off the
+    /// grid is tested against every chart.
     pub fn charts_at(&self, z: C64) -> Vec<(usize, f64)> {
-        self.charts
-            .iter()
-            .enumerate()
-            .map(|(i, c)| (i, c.clearance(z)))
-            .filter(|&(_, c)| c > 0.0)
-            .collect()
+        let clearance = |i: usize| (i, self.charts[i].clearance(z));
+        match self.index.candidates(z) {
+            Some(list) => list
+                .iter()
+                .map(|c| clearance(c.chart))
+                .filter(|&(_, c)| c > 0.0)
+                .collect(),
+            None => (0..self.charts.len())
+                .map(clearance)
+                .filter(|&(_, c)| c > 0.0)
+                .collect(),
+        }
+    }
+
+    /// The chart holding `z` deepest (the largest clearance from its boundaries; of equally
+    /// deep ones the last), with that clearance; `None` outside every chart.
+    pub fn deepest_chart(&self, z: C64) -> Option<(usize, f64)> {
+        self.charts_at(z)
+            .into_iter()
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+    }
+
+    /// Whether chart `chart` holds `z` (in its open region), from the index where it can
+    /// tell (a cell wholly inside the chart, or one the chart does not reach), else by the
+    /// exact test.
+    ///
+    /// # Panics
+    /// If `chart` is out of range.
+    #[inline]
+    pub fn chart_holds(&self, chart: usize, z: C64) -> bool {
+        match self.index.cover(z, chart) {
+            None => false,
+            Some(Some(Cover::Whole)) => true,
+            Some(_) => self.charts[chart].clearance(z) > 0.0,
+        }
     }
 
     /// The piece of the decomposition holding `z`, or why there is none.

@@ -8,6 +8,7 @@
 //! * [`crowding`] — whether one chart serves a free space: the grid harmonic-measure estimate.
 //! * [`chart`] — each piece dilated into its neighbours, masked, traced and mapped ([`Chart`]).
 //! * [`build`] — [`Atlas`]: decomposition + charts, the chart lookup.
+//! * [`index`] — [`ChartIndex`]: per grid cell the charts that can hold its points (O(1) lookup).
 //! * [`route`] — the chart graph, the shortest route, local goals and switching balls.
 //! * [`run`] — a kinematic robot driven through the route, with its hand-overs.
 //! * [`figure`] — the atlas drawn: walls, chart outlines, doors, runs with balls and switches.
@@ -54,6 +55,7 @@ pub mod error;
 pub mod family;
 #[cfg(feature = "figures")]
 pub mod figure;
+pub mod index;
 pub mod route;
 pub mod run;
 pub mod samples;
@@ -66,6 +68,7 @@ pub use error::AtlasError;
 pub use family::{stadium, stadium_curve, stadium_map};
 #[cfg(feature = "figures")]
 pub use figure::atlas_figure;
+pub use index::{Candidate, ChartIndex, Cover};
 pub use route::{Route, Stage};
 pub use run::{AtlasRun, AtlasRunParams, AtlasSample, Switch};
 pub use saved::SavedAtlasError;

@@ -23,6 +23,7 @@ use super::build::{Atlas, AtlasParams};
 use super::chart::{Chart, ChartReport};
 use super::decompose::decompose;
 use super::error::AtlasError;
+use super::index::ChartIndex;
 use crate::C64;
 use crate::conformal::ConformalMap;
 use crate::geometry::{Region, Shape, SmoothCurve};
@@ -319,12 +320,14 @@ impl Atlas {
                 },
             })
             .collect();
+        let index = ChartIndex::build(&cleaned, &charts);
         Ok(Atlas {
             grid: cleaned,
             field,
             decomposition,
             charts,
             failed,
+            index,
             build_seconds: file.build_seconds,
         })
     }
