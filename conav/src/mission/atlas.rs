@@ -21,7 +21,7 @@ use super::error::{MissionError, RobotError};
 use super::lyapunov::LyapunovCheck;
 use super::outcome::{RobotRun, RunSummary};
 use super::params::{MissionParams, exponent_from_spec};
-use super::plan::controller_with_floor;
+use super::stage::{hands_over, stage_model};
 use crate::C64;
 use crate::atlas::{Atlas, AtlasError, AtlasParams, Route, decompose};
 use crate::conformal::{ConformalMap, NodeCount};
@@ -323,16 +323,8 @@ impl<'a> AtlasMission<'a> {
                 .stage_navigation(stage.chart, stage.goal)
                 .expect("every stage's navigation is built with the mission")
                 .nav;
-            let chart_region = self.atlas.charts[stage.chart].region();
-            let slowdown = if last {
-                self.params.slowdown_fraction * chart_region.diameter()
-            } else {
-                stage.ball
-            };
-            // Stages that end in a hand-over: full speed along −∇φ̃/|∇φ̃| down to a floor far
-            // below any gradient met (a chart's function can be very flat near its doors).
-            let floor = (!last).then_some(HANDOVER_SPEED_FLOOR);
-            let law = controller_with_floor(&robot, slowdown, floor).map_err(|e| fail(e.into()))?;
+            let law = stage_model(self.atlas, route, si, &robot, self.params.slowdown_fraction)
+                .map_err(|e| fail(e.into()))?;
             let mut sim = self.sim.clone();
             sim.t_max = self.sim.t_max - t0;
             if sim.t_max <= 0.0 {
@@ -342,7 +334,7 @@ impl<'a> AtlasMission<'a> {
             let simulator = Simulator::new(nav, law, sim).map_err(|e| fail(e.into()))?;
             let ball = if last { 0.0 } else { stage.ball };
             let mut observe = |p: &Progress<'_>| {
-                if !last && p.distance_to_goal < ball {
+                if hands_over(route, si, p.sample.x) {
                     return Flow::Stop;
                 }
                 let sample = Sample {
@@ -371,9 +363,7 @@ impl<'a> AtlasMission<'a> {
             .map_err(|e| fail(e.into()))?;
             let summary = RunSummary::of(&record, self.params.lyapunov_rtol);
             let end = *record.last();
-            let switched = !last && record.stop == StopReason::Cancelled && {
-                (end.x - stage.goal).norm() < stage.ball
-            };
+            let switched = record.stop == StopReason::Cancelled && hands_over(route, si, end.x);
             let duration = record.final_time;
             if let (Some(p), Some(u)) = (record.poses.last(), robot.unicycle) {
                 // Without an acceleration limit the speed is the law's, not a state.
@@ -503,7 +493,7 @@ impl<'a> AtlasMission<'a> {
 
 /// φ∘T on `chart` towards `goal`: the scene's function; for Koditschek–Rimon the scene's k if
 /// its critical-point check passes on this chart, else the smallest larger candidate that does.
-fn stage_navigation(
+pub(crate) fn stage_navigation(
     atlas: &Atlas,
     chart: usize,
     goal: C64,

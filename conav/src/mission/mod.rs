@@ -9,6 +9,9 @@
 //!   saddle, spurious minimum) and what to change in the scene.
 //! * [`atlas`] — [`AtlasMission`]: the same robots through an atlas of charts, stage by stage
 //!   (rooms behind doors, long corridors), [`ChartedRun`] with the chart of every sample.
+//! * [`stage`] — one stage on an atlas: its law and the hand-over rule (one copy for both).
+//! * [`atlas_control`] — [`AtlasController`]: the real-time controller on an atlas (state →
+//!   command and chart, hand-overs), on [`AtlasStages`] (route + every stage's function).
 //! * [`plan`] — [`Mission`]: the navigation function built once, robots run in parallel,
 //!   the critical-point check of the exponent.
 //! * [`paths`] — [`PathReport`]: path length vs the shortest path, time vs shortest / speed.
@@ -63,16 +66,19 @@
 
 pub mod arrival;
 pub mod atlas;
+pub mod atlas_control;
 pub mod error;
 pub mod lyapunov;
 pub mod outcome;
 pub mod params;
 pub mod paths;
 pub mod plan;
+pub mod stage;
 pub mod timing;
 
 pub use arrival::{Ending, Verdict, passing_exponent};
 pub use atlas::{AtlasMission, ChartedRun, Handover, StageRun};
+pub use atlas_control::{AtlasCommand, AtlasControlError, AtlasController, AtlasStages};
 pub use error::{MissionError, RobotError};
 pub use lyapunov::LyapunovCheck;
 pub use outcome::{BoundaryClearance, RobotRun, RunSummary};
