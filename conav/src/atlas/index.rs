@@ -15,10 +15,10 @@
 //! ```
 //!
 //! starting from the chart's bounding box, so the work grows with the boundary's length in
-//! cells, not with the chart's area. The margin μ = half a cell absorbs every error of the
-//! computed distance (Newton-refined nearest points, ~1e-16 relative; bounding-box pruning of
-//! the boundaries, off by at most a polyline's sag) and of the cell a point rounds to, many
-//! orders of magnitude over. A chart that holds a point of a cell is therefore always among
+//! cells, not with the chart's area. s is bounded from below from the boundaries' sampled
+//! polylines (see `signed_distance`: only ever too small, so both conclusions stay true), and
+//! the margin μ = half a cell covers the cell a point rounds to, many orders of magnitude
+//! over. A chart that holds a point of a cell is therefore always among
 //! the cell's candidates; the lookup then applies the exact test to the candidates only.
 //! Points off the grid (where no chart reaches: the charts are traced on the grid) have no
 //! cell, and callers test them against every chart, which keeps the lookup exact everywhere.
@@ -29,8 +29,8 @@
 use super::chart::Chart;
 use crate::C64;
 use crate::geometry::Region;
+use crate::geometry::locate::NEAR_SEGMENTS;
 use crate::occupancy::OccupancyGrid;
-use crate::transform::Location;
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::time::Instant;
@@ -255,19 +255,30 @@ fn classify(grid: &OccupancyGrid, region: &Region) -> (Vec<Block>, usize) {
     (out, evaluations)
 }
 
-/// The distance from `z` to `region`'s boundary, positive inside, negative outside, 0 on it.
-/// Boundaries whose bounding box is further than the nearest one found are skipped (the box
-/// is the sampled polyline's: off by at most its sag, far below the index's margin).
+/// A lower bound of the distance from `z` to `region`'s boundary, positive inside, negative
+/// outside, 0 where the side is not certain. From the boundaries' sampled polylines (exact
+/// distances to the chords, boundaries whose box is further than the nearest found skipped):
+/// every arc lies within its chord's sag bound, so the polyline distance less the largest sag
+/// bounds the curve's from below; the side comes from the polylines' winding numbers, which
+/// agree with the curves' further than [`NEAR_SEGMENTS`] segments from them (as
+/// [`Region::locate`] decides far from a boundary). Far cheaper than the Newton-refined
+/// nearest points, and only ever too small.
 fn signed_distance(region: &Region, z: C64) -> f64 {
+    let n = region.boundary_count();
     let mut best = f64::INFINITY;
-    for role in region.roles() {
-        if region.boundary_box(role).distance(z) < best {
-            best = best.min(region.distance(role, z));
+    let (mut sag, mut near) = (0.0f64, 0.0f64);
+    for i in 0..n {
+        let poly = region.polyline_at(i);
+        sag = sag.max(poly.max_sag());
+        near = near.max(NEAR_SEGMENTS * poly.max_segment);
+        if poly.bbox.distance(z) < best {
+            best = best.min(poly.distance(z));
         }
     }
-    match region.locate(z) {
-        Location::Inside => best,
-        Location::OnBoundary(_) => 0.0,
-        Location::Outside(_) => -best,
+    if !(best > near && best > sag) {
+        return 0.0;
     }
+    // Inside the outer boundary and outside every obstacle.
+    let inside = (0..n).all(|i| (region.polyline_at(i).winding(z) != 0) == (i == 0));
+    if inside { best - sag } else { sag - best }
 }
