@@ -1,8 +1,11 @@
 //! `conav.Atlas`: a building's free space covered by overlapping conformal charts (rooms behind
 //! doors, long corridors), as `conav map` builds it for a grid scene: build (GIL released),
-//! save/load, the charts' report, T and T′ with the chart of every point, routes, and the
-//! scene's robots run through it.
+//! save/load, the charts' report, T and T′ with the chart of every point, routes, the
+//! scene's robots run through it, and a robot's real-time controller
+//! ([`crate::atlas_controller`]).
 
+use crate::atlas_controller::{AtlasController, setup_error};
+use crate::control::positive;
 use crate::errors::{EvalError, MapError, SimulationError, raise};
 use crate::points::{self, Points};
 use crate::report;
@@ -13,7 +16,7 @@ use conav::mission::AtlasMission;
 use conav::mission::atlas::{build_atlas, plan_atlas};
 use conav::transform::Transformation;
 use numpy::PyArray1;
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyIndexError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::Arc;
@@ -113,10 +116,7 @@ impl Atlas {
                 let nan = C64::new(f64::NAN, f64::NAN);
                 let mut out = (Vec::new(), Vec::new(), Vec::new());
                 for &z in zs.iter() {
-                    let best = atlas
-                        .charts_at(z)
-                        .into_iter()
-                        .max_by(|a, b| a.1.total_cmp(&b.1));
+                    let best = atlas.deepest_chart(z);
                     match best.map(|(i, _)| (i, atlas.charts[i].map.eval(z))) {
                         Some((i, Ok(v))) => {
                             out.0.push(i as i64);
@@ -169,8 +169,10 @@ impl Atlas {
     ///
     /// Runs the scene's robots through the atlas (GIL released), one dict per robot: `index`,
     /// `model`, `reached_goal`, `stop`, `time`, `t`, `x` (complex positions), `v`, `phi` (the
-    /// navigation function of the chart in use), `chart` (per sample), `route`, `switch_times`,
-    /// `closest_to_blocked` (the path's smallest distance to an occupied cell).
+    /// navigation function of the chart in use), `chart` (per sample), `theta`, `speed`, `omega`
+    /// (a unicycle's heading, forward speed and turn rate per sample, as `Run`'s; None for
+    /// point robots), `route`, `switch_times`, `closest_to_blocked` (the path's smallest
+    /// distance to an occupied cell).
     fn simulate<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
         let atlas = self.inner.clone();
         let scene = self.scene.get().inner.clone();
@@ -206,6 +208,19 @@ impl Atlas {
                     "chart",
                     PyArray1::from_vec(py, r.charts.iter().map(|&c| c as i64).collect()),
                 )?;
+                let poses = &rec.poses;
+                let column = |f: fn(&conav::sim::PoseSample) -> f64| -> PyResult<Py<PyAny>> {
+                    Ok(if poses.is_empty() {
+                        py.None()
+                    } else {
+                        PyArray1::from_vec(py, poses.iter().map(f).collect())
+                            .into_any()
+                            .unbind()
+                    })
+                };
+                d.set_item("theta", column(|p| p.theta)?)?;
+                d.set_item("speed", column(|p| p.v)?)?;
+                d.set_item("omega", column(|p| p.omega)?)?;
                 d.set_item("route", r.route.charts())?;
                 d.set_item(
                     "switch_times",
@@ -215,6 +230,46 @@ impl Atlas {
                 Ok(d)
             })
             .collect()
+    }
+
+    /// atlas.controller(robot=0, *, dt=None, start=None) -> AtlasController
+    ///
+    /// The real-time controller of `scene.robots[robot]` towards the scene's goal through the
+    /// charts, from `start` (complex; default the robot's start): its route and every stage's
+    /// navigation function are built now (GIL released). `dt` is the control period (a
+    /// unicycle's acceleration limit needs it). Raises `IndexError` for a robot the scene does
+    /// not have, `conav.SimulationError` if there is no route, `conav.ControlError` for
+    /// invalid robot settings.
+    #[pyo3(signature = (robot = 0, *, dt = None, start = None))]
+    fn controller(
+        &self,
+        py: Python<'_>,
+        robot: usize,
+        dt: Option<f64>,
+        start: Option<C64>,
+    ) -> PyResult<AtlasController> {
+        let scene = self.scene.get().inner.clone();
+        let navigation = scene.navigation.ok_or_else(|| {
+            PyValueError::new_err("the scene has no [navigation] table, so no goal")
+        })?;
+        let mut spec = *scene.robots.get(robot).ok_or_else(|| {
+            PyIndexError::new_err(format!(
+                "robot {robot}: the scene has {} robots",
+                scene.robots.len()
+            ))
+        })?;
+        if let Some(start) = start {
+            spec.start = start;
+        }
+        let dt = dt.map(|d| positive("dt", d)).transpose()?;
+        if dt.is_none() && spec.unicycle.is_some_and(|u| u.max_acceleration.is_some()) {
+            return Err(PyValueError::new_err(
+                "a unicycle with max_acceleration needs dt, the control period (its acceleration limit is applied over one period)",
+            ));
+        }
+        let atlas = self.inner.clone();
+        py.detach(|| AtlasController::build(atlas, &spec, &navigation, dt))
+            .map_err(|e| setup_error(&e))
     }
 
     /// The scene this atlas belongs to.

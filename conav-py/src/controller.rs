@@ -265,7 +265,7 @@ impl Controller {
 /// One position: a Python complex (answered with a complex: `None`) or anything `points::read`
 /// takes holding exactly one point (answered in its form).
 #[inline]
-fn one_point(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<(C64, Option<Form>)> {
+pub(crate) fn one_point(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<(C64, Option<Form>)> {
     if let Ok(c) = obj.cast::<PyComplex>() {
         return Ok((C64::new(c.real(), c.imag()), None));
     }

@@ -8,6 +8,8 @@
 //! * [`map`] — `Map`: build/load/save, batch T, T′, T⁻¹ and point location.
 //! * [`atlas`] — `Atlas`: a building covered by conformal charts — build/load/save, eval with
 //!   the chart of every point, routes, the scene's robots run through it.
+//! * [`atlas_controller`] — `AtlasController`: a robot's real-time controller on an atlas (one
+//!   state → command and chart, hand-overs between charts).
 //! * [`report`] — `map.report` / `map.timing()` as the dicts of `conav map --json`.
 //! * [`navigation`] — `Navigation` (φ∘T with its Hessian) and `SphereNavigation` (φ), for the
 //!   Koditschek–Rimon and the harmonic navigation functions.
@@ -19,6 +21,7 @@
 //! * [`bench`] — private timing helpers for `conav-py/bench` (the Rust side of each number).
 
 pub mod atlas;
+pub mod atlas_controller;
 pub mod bench;
 pub mod control;
 pub mod controller;
@@ -39,6 +42,7 @@ fn _conav(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scene::Scene>()?;
     m.add_class::<map::Map>()?;
     m.add_class::<atlas::Atlas>()?;
+    m.add_class::<atlas_controller::AtlasController>()?;
     m.add_class::<navigation::Navigation>()?;
     m.add_class::<navigation::SphereNavigation>()?;
     m.add_class::<control::Kinematic>()?;

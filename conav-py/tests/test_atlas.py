@@ -93,3 +93,113 @@ def test_a_scene_one_chart_serves_is_refused(building):
     # (5, 5) lies in the wall between two rooms.
     with pytest.raises(conav.SimulationError, match=r"\(5, 5\)"):
         atlas.route(1.5 + 1.0j, 5.0 + 5.0j)
+
+
+@pytest.fixture(scope="module")
+def runs(building):
+    _, atlas = building
+    return atlas.simulate()
+
+
+def test_controller_reproduces_the_simulated_commands(building, runs):
+    """At every sample of a kinematic robot's simulated run, the controller's velocity is the
+    one the Rust simulator recorded, bit for bit, from the same chart; at each hand-over sample
+    (the last of a stage, inside its ball) the controller has switched to the next chart."""
+    scene, atlas = building
+    kinematic = [r for r in runs if r["model"] == "kinematic"]
+    assert len(kinematic) >= 2
+    for run in kinematic:
+        ctrl = atlas.controller(run["index"])
+        assert ctrl.model == "kinematic" and ctrl.stage == 0
+        assert ctrl.route["charts"] == run["route"]
+        route = run["route"]
+        switched = 0
+        for x, v, chart in zip(run["x"], run["v"], run["chart"]):
+            u, used = ctrl.command(complex(x))
+            if used == chart:
+                assert u == complex(v), (x, u, v)
+            else:
+                # The sample where the simulated stage stopped inside its ball.
+                assert route.index(used) == route.index(int(chart)) + 1, (x, used, chart)
+                switched += 1
+        assert switched == len(run["switch_times"]) == len(route) - 1
+        assert ctrl.stage == len(route) - 1 and ctrl.chart == route[-1]
+        # Real pairs in, a real pair out.
+        u, _ = ctrl.command(np.array([run["x"][-1].real, run["x"][-1].imag]))
+        assert u.shape == (2,)
+
+
+def test_unicycle_controller_reproduces_the_simulated_turn_rates(building, runs):
+    """The unicycle's turn rate at every sample of its simulated run is the controller's, bit
+    for bit (its forward speed to rounding: the record's is Re(v e^{iθ} e^{−iθ}))."""
+    _, atlas = building
+    (run,) = [r for r in runs if r["model"] == "unicycle"]
+    assert run["theta"].shape == run["omega"].shape == run["t"].shape
+    ctrl = atlas.controller(run["index"])
+    route = run["route"]
+    switched = 0
+    for x, theta, speed, omega, chart in zip(
+        run["x"], run["theta"], run["speed"], run["omega"], run["chart"]
+    ):
+        (v, w), used = ctrl.command((x.real, x.imag, theta))
+        if used == chart:
+            assert w == omega and abs(v - speed) <= 1e-15 * max(abs(v), 1e-300), (x, v, w)
+        else:
+            assert route.index(used) == route.index(int(chart)) + 1
+            switched += 1
+    assert switched == len(route) - 1
+    assert all(r["theta"] is None for r in runs if r["model"] != "unicycle")
+
+
+def test_controller_drives_every_robot_to_the_goal(building):
+    """A fixed-step loop in Python: every robot of the scene arrives through the charts."""
+    scene, atlas = building
+    goal = 13.0 + 8.0j
+    dt = 2e-3
+    mass = 1.0  # the scene's dynamic robot has the default mass
+    for index in range(4):
+        ctrl = atlas.controller(index, dt=dt)
+        route = ctrl.route["charts"]
+        start = [1.5 + 1.0j, 2.5 + 7.5j, 7.5 + 6.0j, 14.0 + 1.0j][index]
+        x, v, theta = start, 0j, 1.57
+        charts = []
+        for _ in range(60_000):
+            if abs(x - goal) < 2e-2:
+                break
+            if ctrl.model == "unicycle":
+                (s, omega), chart = ctrl.command((x.real, x.imag, theta))
+                x += dt * s * complex(np.cos(theta), np.sin(theta))
+                theta += dt * omega
+            elif ctrl.model == "dynamic":
+                f, chart = ctrl.command(x, v)
+                v += dt * f / mass
+                x += dt * v
+            else:
+                u, chart = ctrl.command(x)
+                x += dt * u
+            if not charts or charts[-1] != chart:
+                charts.append(chart)
+        assert abs(x - goal) < 2e-2, (index, ctrl.model, x)
+        assert charts == route, (index, charts, route)
+
+
+def test_controller_errors_are_clear(building):
+    _, atlas = building
+    ctrl = atlas.controller(1)
+    with pytest.raises(conav.EvalError, match="not finite"):
+        ctrl.command(complex(float("nan"), 1.0))
+    with pytest.raises(conav.EvalError, match=r"\(5, 6\).*outside every chart"):
+        ctrl.command(5.0 + 6.0j)
+    with pytest.raises(conav.EvalError, match="plan again"):
+        ctrl.command(13.0 + 8.0j)
+    with pytest.raises((TypeError, ValueError)):
+        ctrl.command((2.5, 7.5, 0.0))  # a pose for a kinematic robot
+    assert ctrl.stage == 0
+    again = ctrl.replan(13.0 + 8.0j)
+    assert again.route["charts"] == atlas.route(13.0 + 8.0j, 13.0 + 8.0j)["charts"]
+    with pytest.raises(IndexError, match="4 robots"):
+        atlas.controller(7)
+    with pytest.raises(conav.SimulationError, match=r"\(5, 5\)"):
+        atlas.controller(0, start=5.0 + 5.0j)
+    with pytest.raises(conav.ControlError, match="dt"):
+        atlas.controller(0, dt=-1.0)

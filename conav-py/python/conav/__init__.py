@@ -24,6 +24,8 @@ A building (a grid map with rooms behind doors) is covered by an atlas of charts
     atlas = conav.Atlas.build(conav.Scene.load("scenes/three-rooms/three-rooms.toml"))
     chart, w, dw = atlas.eval(np.array([1.5 + 1j]))  # the chart of each point, its T and T′
     runs = atlas.simulate()                   # per robot: t, x, phi, chart, route, switches
+    ctrl = atlas.controller(0)                # robots[0]'s real-time controller on the charts
+    u, chart = ctrl.command(1.5 + 1j)         # state → command and the chart that gave it
 
 Points are complex numbers or arrays (any shape), or real arrays of shape (..., 2); answers
 come back in the same form. A point outside the workspace or not finite raises
@@ -34,6 +36,7 @@ come back in the same form. A point outside the workspace or not finite raises
 from ._conav import (
     INSIDE,
     Atlas,
+    AtlasController,
     MAX_EXPONENT,
     ON_BOUNDARY,
     OUTSIDE,
@@ -61,6 +64,7 @@ from ._conav import (
 
 __all__ = [
     "Atlas",
+    "AtlasController",
     "ControlError",
     "Controller",
     "Dynamic",

@@ -202,8 +202,47 @@ class Atlas:
         """charts, local_goals (complex), balls, length of the route from start to goal."""
     def simulate(self) -> List[Dict[str, Any]]:
         """The scene's robots run through the charts: per robot index, model, reached_goal,
-        stop, time, t, x, v, phi, chart (per sample), route, switch_times,
-        closest_to_blocked."""
+        stop, time, t, x, v, phi, chart (per sample), theta, speed, omega (unicycles; else
+        None), route, switch_times, closest_to_blocked."""
+    def controller(
+        self,
+        robot: int = 0,
+        *,
+        dt: Optional[float] = None,
+        start: Optional[complex] = None,
+    ) -> AtlasController:
+        """The real-time controller of scene.robots[robot] through the charts towards the
+        scene's goal, from start (default the robot's); IndexError for a robot the scene does
+        not have, SimulationError without a route."""
+
+class AtlasController:
+    """A robot's real-time controller on an atlas: hands over to the next chart inside the
+    switching ball of the current stage (never back), then the chart's one-map command."""
+
+    @property
+    def model(self) -> Literal["kinematic", "dynamic", "unicycle"]: ...
+    @property
+    def stage(self) -> int:
+        """The current stage (index into route["charts"])."""
+    @property
+    def chart(self) -> int:
+        """The chart of the current stage."""
+    @property
+    def dt(self) -> Optional[float]: ...
+    @property
+    def route(self) -> Dict[str, Any]:
+        """charts, local_goals (complex), balls, length, as Atlas.route."""
+    def command(
+        self,
+        state: Union[Complex, Pose, npt.ArrayLike],
+        velocity: Optional[Union[Complex, float, npt.ArrayLike]] = None,
+        *,
+        dt: Optional[float] = None,
+    ) -> Tuple[Any, int]:
+        """(command, chart): kinematic velocity, dynamic force (complex or (2,) as the state),
+        unicycle (v, omega); EvalError for a state outside the current chart or not finite."""
+    def replan(self, start: complex) -> AtlasController:
+        """A new controller for the same robot and goal from start, at its first stage."""
 
 class Navigation:
     """A navigation function (Koditschek–Rimon or harmonic) pulled back to the workspace, φ∘T."""
