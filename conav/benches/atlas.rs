@@ -141,20 +141,20 @@ fn query_benches(c: &mut Criterion) {
             stages.route().charts(),
             states.len()
         );
-        let mut ctrl = stages.controller().expect("controller");
         let mut k = 0;
-        group.bench_function(format!("{name}/atlas_command"), |b| {
-            b.iter(|| {
-                k = (k + 1) % states.len();
-                ctrl.command(black_box(states[k]), 1e-3).unwrap()
-            })
-        });
         let one = Controller::new(&stages.stage_navigations()[0].nav, stages.models()[0])
             .expect("one-map controller");
         group.bench_function(format!("{name}/controller_command"), |b| {
             b.iter(|| {
                 k = (k + 1) % states.len();
                 one.command(black_box(states[k]), 1e-3).unwrap()
+            })
+        });
+        let mut ctrl = stages.controller().expect("controller");
+        group.bench_function(format!("{name}/atlas_command"), |b| {
+            b.iter(|| {
+                k = (k + 1) % states.len();
+                ctrl.command(black_box(states[k]), 1e-3).unwrap()
             })
         });
         let grid = &atlas.grid;
