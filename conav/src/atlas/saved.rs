@@ -29,6 +29,7 @@ use super::build::{Atlas, AtlasParams, Decomposed};
 use super::chart::{Chart, ChartReport};
 use super::decompose::Decomposition;
 use super::error::AtlasError;
+use super::index::ChartIndex;
 use crate::C64;
 use crate::conformal::ConformalMap;
 use crate::geometry::{Region, Shape, SmoothCurve};
@@ -386,6 +387,7 @@ impl Atlas {
                 },
             })
             .collect();
+        let index = ChartIndex::build(&cleaned, &charts);
         Ok(Atlas {
             grid: cleaned,
             field,
@@ -393,6 +395,7 @@ impl Atlas {
             splits,
             charts,
             failed,
+            index,
             build_seconds: file.build_seconds,
         })
     }
