@@ -1,7 +1,7 @@
 //! The chart index ([`conav::atlas::ChartIndex`]) against the brute-force lookup (every chart's
 //! exact clearance): `charts_at`, `deepest_chart` and `chart_holds` must give exactly the
-//! brute-force answer on random points of the three-rooms sample and of a real map (TurtleBot3
-//! world), on points a hair's breadth either side of every chart's boundary, on cell edges and
+//! brute-force answer on random points of the three-rooms sample and of a real map (the LSE
+//! arena), on points a hair's breadth either side of every chart's boundary, on cell edges and
 //! corners, off the grid and at NaN; the index built at load equals the one built at build.
 
 use conav::C64;
@@ -18,14 +18,14 @@ fn three_rooms() -> &'static Atlas {
     })
 }
 
-/// The TurtleBot3 world shipped in `scenes/maps/` (robot radius 0.105 m, as its scene).
-fn turtlebot() -> &'static Atlas {
+/// The LSE arena shipped in `scenes/maps/` (robot radius 0.15 m, as its scene; two charts).
+fn arena() -> &'static Atlas {
     static ATLAS: OnceLock<Atlas> = OnceLock::new();
     ATLAS.get_or_init(|| {
         let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join("../scenes/maps/turtlebot3-world/map.yaml");
-        let grid = load_occupancy_map(&path).expect("the shipped TurtleBot3 map");
-        Atlas::build(&grid, 0.105, &AtlasParams::default()).expect("TurtleBot3 atlas")
+            .join("../scenes/maps/lse-arena/lse_arena.yaml");
+        let grid = load_occupancy_map(&path).expect("the shipped LSE arena map");
+        Atlas::build(&grid, 0.15, &AtlasParams::default()).expect("LSE arena atlas")
     })
 }
 
@@ -199,14 +199,14 @@ fn three_rooms_lookup_equals_brute_force() {
 }
 
 #[test]
-fn turtlebot3_lookup_equals_brute_force() {
-    check_atlas(turtlebot(), "TurtleBot3 world");
+fn lse_arena_lookup_equals_brute_force() {
+    check_atlas(arena(), "LSE arena");
 }
 
 /// The index is what makes the lookup cheap: a free cell has few candidates.
 #[test]
 fn cells_have_few_candidates() {
-    for (atlas, name) in [(three_rooms(), "three rooms"), (turtlebot(), "TurtleBot3")] {
+    for (atlas, name) in [(three_rooms(), "three rooms"), (arena(), "LSE arena")] {
         let grid = &atlas.grid;
         let (mut free, mut total) = (0usize, 0usize);
         for row in 0..grid.height() {
