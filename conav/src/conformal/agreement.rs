@@ -125,7 +125,9 @@ pub fn sample(
                 .into_par_iter()
                 .filter_map(|i| {
                     let j = (i * kept) / params.per_boundary.max(1);
-                    let t = std::f64::consts::TAU * (j as f64 + 0.5) / kept as f64;
+                    // Midway between kept nodes in the node parameter u (graded or not).
+                    let u = std::f64::consts::TAU * (j as f64 + 0.5) / kept as f64;
+                    let t = map.boundary_parameter(b, u);
                     let tangent = curve.deriv(t);
                     // The workspace is on the left of every boundary: inward normal i·η′/|η′|.
                     let z = curve.point(t) + C64::new(0.0, offset) * tangent / tangent.norm();

@@ -14,7 +14,8 @@
 use std::time::Instant;
 
 use super::compact::{BoundaryCompaction, BoundaryData, CompactMap, Resampling};
-use super::nodes::{self, MAX_NODES, NodeCount};
+use super::grading::{Graded, Reparametrisation};
+use super::nodes::{self, Grading, MAX_NODES, NodeCount};
 use super::simply::SimpleMap;
 use super::sweep::{Built, fit_circle, iterate, role};
 use crate::C64;
@@ -49,6 +50,10 @@ pub struct KoebeParams {
     /// With `NodeCount::Auto`: how many times the node counts may be doubled after an
     /// a-posteriori resolution check fails.
     pub max_refinements: usize,
+    /// With `NodeCount::Auto`: whether boundaries may get graded nodes (a reparametrisation
+    /// t = τ(u) that crowds nodes at corners and near other boundaries) where that needs fewer
+    /// nodes than equispaced ones. Fixed counts always get equispaced nodes.
+    pub grading: Grading,
 }
 
 impl Default for KoebeParams {
@@ -59,6 +64,7 @@ impl Default for KoebeParams {
             nodes: NodeCount::Auto,
             stagnation_sweeps: 3,
             max_refinements: 3,
+            grading: Grading::default(),
         }
     }
 }
@@ -189,6 +195,10 @@ pub struct ComposedMap {
     pub(super) boundary_tangents: Vec<Vec<C64>>,
     pub(super) boundary_images: Vec<Vec<C64>>,
     pub(super) boundary_derivs: Vec<Vec<C64>>,
+    /// The graded parametrisation t = τ(u) of each boundary whose nodes are η(2πj/n) =
+    /// γ(τ(2πj/n)) rather than γ(2πj/n) (outer first; `None`: equispaced in t, or unknown for
+    /// a loaded map — its nodes are saved, the grading is not needed to evaluate).
+    pub(super) gradings: Vec<Option<Reparametrisation>>,
     pub(super) report: KoebeReport,
 }
 
@@ -207,21 +217,35 @@ impl ComposedMap {
                 points: domain.obstacle_points.len(),
             });
         }
-        let curves: Vec<&dyn Curve> = std::iter::once(domain.outer)
+        let originals: Vec<&dyn Curve> = std::iter::once(domain.outer)
             .chain(domain.obstacles.iter().copied())
             .collect();
-        let (mut counts, adaptive) = match &params.nodes {
-            NodeCount::Auto => (nodes::auto_nodes(&curves), true),
-            NodeCount::Fixed(n) => (vec![*n; m + 1], false),
+        let (mut counts, gradings, adaptive) = match &params.nodes {
+            NodeCount::Auto => {
+                let plan = nodes::auto_plan_with(&originals, params.grading);
+                (plan.counts, plan.gradings, true)
+            }
+            NodeCount::Fixed(n) => (vec![*n; m + 1], vec![None; m + 1], false),
             NodeCount::PerBoundary(v) => {
                 assert_eq!(
                     v.len(),
                     m + 1,
                     "need one node count per boundary, outer first"
                 );
-                (v.clone(), false)
+                (v.clone(), vec![None; m + 1], false)
             }
         };
+        // The curves whose equispaced parameters are the nodes: η = γ∘τ where graded.
+        let graded: Vec<Option<Graded<'_>>> = originals
+            .iter()
+            .zip(&gradings)
+            .map(|(&curve, tau)| tau.as_ref().map(|tau| Graded { curve, tau }))
+            .collect();
+        let curves: Vec<&dyn Curve> = originals
+            .iter()
+            .zip(&graded)
+            .map(|(&curve, g)| g.as_ref().map_or(curve, |g| g as &dyn Curve))
+            .collect();
         for (b, &n) in counts.iter().enumerate() {
             if n < 8 || n % 2 != 0 || n > MAX_NODES {
                 return Err(KoebeError::BadNodeCount {
@@ -265,6 +289,7 @@ impl ComposedMap {
                 }
             }
             map.report.refinements = refinements;
+            map.gradings = gradings;
             map.report.build_seconds = start.elapsed().as_secs_f64();
             if !converged {
                 return Err(KoebeError::NoConvergence {
@@ -363,8 +388,23 @@ impl ComposedMap {
             boundary_tangents: tangents,
             boundary_images: images,
             boundary_derivs: derivs,
+            gradings: Vec::new(),
             report,
         }
+    }
+
+    /// The boundary parameter t of the node parameter u on boundary `b`: τ(u) where the build
+    /// graded the nodes, else u (also for a loaded map, see [`ComposedMap::has_composition`]).
+    pub fn boundary_parameter(&self, b: usize, u: f64) -> f64 {
+        match self.gradings.get(b) {
+            Some(Some(tau)) => tau.eval(u)[0],
+            _ => u,
+        }
+    }
+
+    /// The graded parametrisation of boundary `b`, if the build graded its nodes.
+    pub fn grading(&self, b: usize) -> Option<&Reparametrisation> {
+        self.gradings.get(b).and_then(Option::as_ref)
     }
 
     /// The simply connected maps in the order they are applied.

@@ -4,6 +4,7 @@
 //! * [`neumann`] — Neumann-kernel Nyström discretisation and the Riemann–Hilbert solve.
 //! * [`simply`] — interior and exterior maps of one Jordan curve.
 //! * [`nodes`] — how many nodes each boundary gets.
+//! * [`grading`] — graded node placement: a reparametrisation t = τ(u) following curvature and gaps.
 //! * [`cauchy`] — the barycentric formula laid out for SIMD (the hot loop of every evaluation).
 //! * [`cells`] — a quadtree over a Cauchy sum's nodes: near panels directly, the rest by a series.
 //! * [`local`] — the far nodes' part of a Cauchy sum as a series about a cell's centre.
@@ -22,6 +23,7 @@ pub mod cauchy;
 pub mod cells;
 pub mod compact;
 pub mod fingerprint;
+pub mod grading;
 pub mod inverse;
 pub mod koebe;
 pub mod local;

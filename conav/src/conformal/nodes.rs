@@ -11,6 +11,7 @@
 
 use std::f64::consts::PI;
 
+use super::grading::{self, Graded, Reparametrisation};
 use super::spectral::Spectral;
 use crate::C64;
 use crate::geometry::Curve;
@@ -26,7 +27,7 @@ pub const CURVE_TAIL: f64 = 1e-14;
 /// Node spacing as a fraction of the gap to the nearest other boundary.
 pub const GAP_FRACTION: f64 = 0.5;
 /// Samples per curve for estimating gaps.
-const GAP_SAMPLES: usize = 512;
+pub const GAP_SAMPLES: usize = 512;
 
 /// How the number of nodes per boundary is chosen.
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
@@ -78,19 +79,70 @@ pub fn refined_count(values: &[C64], tol: f64) -> usize {
 
 /// Nodes needed to resolve the curve itself.
 pub fn resolution_nodes(curve: &dyn Curve) -> usize {
+    resolution_nodes_below(curve, MAX_NODES)
+}
+
+/// [`resolution_nodes`], searched only below `limit` (a power of two): `limit` if the curve
+/// is not resolved by fewer nodes.
+fn resolution_nodes_below(curve: &dyn Curve, limit: usize) -> usize {
     let mut n = MIN_NODES / 2;
-    while n < MAX_NODES {
+    while n < limit {
         let (z, _) = sample(curve, n);
         if spectral_tail(&z) < CURVE_TAIL {
             break;
         }
         n *= 2;
     }
-    n.clamp(MIN_NODES, MAX_NODES)
+    n.clamp(MIN_NODES, limit.max(MIN_NODES))
+}
+
+/// Automatic node counts for a set of boundaries (outer first), all equispaced.
+pub fn auto_nodes(curves: &[&dyn Curve]) -> Vec<usize> {
+    auto_plan_with(curves, Grading::Off).counts
+}
+
+/// Whether [`auto_plan_with`] may grade node placement.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Grading {
+    /// Equispaced parameter nodes on every boundary.
+    Off,
+    /// A graded parametrisation where it needs fewer nodes than equispaced ones, with the
+    /// taper width N / `divisor` (see [`grading::BANDWIDTH_DIVISOR`]).
+    Where { divisor: f64, exponent: f64 },
+}
+
+impl Default for Grading {
+    fn default() -> Self {
+        Grading::Where {
+            divisor: grading::BANDWIDTH_DIVISOR,
+            exponent: grading::EXPONENT,
+        }
+    }
+}
+
+/// Node counts per boundary (outer first) and, where it pays, the graded parametrisation
+/// t = τ(u) whose equispaced u-nodes the boundary gets.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NodePlan {
+    pub counts: Vec<usize>,
+    pub gradings: Vec<Option<Reparametrisation>>,
+}
+
+/// [`auto_plan_with`] with the default [`Grading`].
+pub fn auto_plan(curves: &[&dyn Curve]) -> NodePlan {
+    auto_plan_with(curves, Grading::default())
 }
 
 /// Automatic node counts for a set of boundaries (outer first).
-pub fn auto_nodes(curves: &[&dyn Curve]) -> Vec<usize> {
+///
+/// Equispaced: the larger of the resolution count and the count whose spacing
+/// max|γ′|·2π/n is [`GAP_FRACTION`] of the smallest gap. Graded (tried only on boundaries
+/// whose own resolution needs more than [`MIN_NODES`], so curves resolved by the minimum —
+/// the formula shapes of the paper's scenes — keep their equispaced nodes): the density of
+/// [`grading::density`] from samples at the resolution count, and for η = γ∘τ the larger of
+/// its resolution count and the count whose local spacing |η′(u)|·2π/n is [`GAP_FRACTION`] of
+/// the gap at η(u); kept only if smaller than the equispaced count.
+pub fn auto_plan_with(curves: &[&dyn Curve], grading: Grading) -> NodePlan {
     let samples: Vec<(Vec<C64>, f64)> = curves
         .iter()
         .map(|c| {
@@ -100,7 +152,7 @@ pub fn auto_nodes(curves: &[&dyn Curve]) -> Vec<usize> {
         })
         .collect();
     let boxes: Vec<[f64; 4]> = samples.iter().map(|(z, _)| bbox(z)).collect();
-    curves
+    let plans: Vec<(usize, Option<Reparametrisation>)> = curves
         .iter()
         .enumerate()
         .map(|(b, c)| {
@@ -115,11 +167,106 @@ pub fn auto_nodes(curves: &[&dyn Curve]) -> Vec<usize> {
             } else {
                 0
             };
-            resolution_nodes(*c)
+            let resolution = resolution_nodes(*c);
+            let equispaced = resolution
                 .max(spacing_nodes.next_power_of_two())
-                .clamp(MIN_NODES, MAX_NODES)
+                .clamp(MIN_NODES, MAX_NODES);
+            let Grading::Where { divisor, exponent } = grading else {
+                return (equispaced, None);
+            };
+            if equispaced <= MIN_NODES {
+                return (equispaced, None);
+            }
+            let gaps = point_gaps(b, &samples, &boxes);
+            match graded(*c, resolution, equispaced, &gaps, divisor, exponent) {
+                Some((n, tau)) if n < equispaced => (n, Some(tau)),
+                _ => (equispaced, None),
+            }
+        })
+        .collect();
+    let (counts, gradings) = plans.into_iter().unzip();
+    NodePlan { counts, gradings }
+}
+
+/// The graded parametrisation of `curve` and the nodes it needs (`None` if the density gives
+/// no strictly increasing τ), from the density sampled at
+/// `resolution` points; `gaps` at the [`GAP_SAMPLES`] equispaced parameters. Counts of `limit`
+/// or more are not searched (`limit` is returned: no gain).
+pub fn graded(
+    curve: &dyn Curve,
+    resolution: usize,
+    limit: usize,
+    gaps: &[f64],
+    divisor: f64,
+    exponent: f64,
+) -> Option<(usize, Reparametrisation)> {
+    let gap_at = |t: f64| periodic_linear(gaps, t);
+    let at_samples: Vec<f64> = (0..resolution)
+        .map(|j| gap_at(2.0 * PI * j as f64 / resolution as f64))
+        .collect();
+    let bandwidth = resolution as f64 / divisor;
+    let rho = grading::density(curve, resolution, &at_samples, bandwidth, exponent);
+    let tau = Reparametrisation::from_density(&rho, bandwidth)?;
+    let eta = Graded { curve, tau: &tau };
+    let spacing_nodes = (0..GAP_SAMPLES)
+        .map(|j| {
+            let u = 2.0 * PI * j as f64 / GAP_SAMPLES as f64;
+            let [t, dt, _] = tau.eval(u);
+            2.0 * PI * curve.deriv(t).norm() * dt / (GAP_FRACTION * gap_at(t))
+        })
+        .fold(0.0, f64::max);
+    let spacing_nodes = if spacing_nodes.is_finite() {
+        (spacing_nodes.ceil() as usize).next_power_of_two()
+    } else {
+        0
+    };
+    if spacing_nodes >= limit {
+        return None;
+    }
+    let n = resolution_nodes_below(&eta, limit)
+        .max(spacing_nodes)
+        .clamp(MIN_NODES, MAX_NODES);
+    Some((n, tau))
+}
+
+/// The distance from each of boundary `b`'s samples to the nearest sample of another boundary
+/// (infinite when alone).
+fn point_gaps(b: usize, samples: &[(Vec<C64>, f64)], boxes: &[[f64; 4]]) -> Vec<f64> {
+    samples[b]
+        .0
+        .iter()
+        .map(|p| {
+            let mut best = f64::INFINITY;
+            for (o, (zo, _)) in samples.iter().enumerate() {
+                if o == b || point_box_distance(*p, &boxes[o]) >= best {
+                    continue;
+                }
+                for q in zo {
+                    best = best.min((p - q).norm());
+                }
+            }
+            best
         })
         .collect()
+}
+
+/// Linear interpolation of periodic samples v_j = v(2πj/n) at t.
+fn periodic_linear(v: &[f64], t: f64) -> f64 {
+    let n = v.len();
+    let x = t.rem_euclid(2.0 * PI) / (2.0 * PI) * n as f64;
+    let j = (x.floor() as usize).min(n - 1);
+    let f = x - j as f64;
+    let (a, b) = (v[j], v[(j + 1) % n]);
+    if a.is_infinite() || b.is_infinite() {
+        return a.min(b);
+    }
+    a + (b - a) * f
+}
+
+fn point_box_distance(p: C64, b: &[f64; 4]) -> f64 {
+    let dx = (b[0] - p.re).max(p.re - b[1]).max(0.0);
+    let dy = (b[2] - p.im).max(p.im - b[3]).max(0.0);
+    dx.hypot(dy)
 }
 
 fn bbox(z: &[C64]) -> [f64; 4] {

@@ -257,6 +257,7 @@ pub(super) fn iterate(
         boundary_tangents: tangents,
         boundary_images: images,
         boundary_derivs: derivs,
+        gradings: Vec::new(),
         report,
     })))
 }
