@@ -1,7 +1,7 @@
 //! Graded node placement against equispaced nodes (issue 10): map builds to 1e-13 of
 //! `scenes/paper-fig2-polygons.toml` (the paper's letter-C workspace as rounded 160-gons) and
 //! `scenes/office` (a grid contour), and atlas builds of the synthetic three-room building,
-//! each with `Grading::Off` (equispaced, the old behaviour) and the default grading. Prints
+//! each with `Grading::Off` (equispaced, the default) and `Grading::GRADED`. Prints
 //! the nodes per boundary (per chart) of both first.
 //!
 //! ```text
@@ -18,7 +18,7 @@ use conav::scene::Scene;
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn modes() -> [(&'static str, Grading); 2] {
-    [("equispaced", Grading::Off), ("graded", Grading::default())]
+    [("equispaced", Grading::Off), ("graded", Grading::GRADED)]
 }
 
 fn build(scene: &Scene, grading: Grading) -> ConformalMap {

@@ -140,7 +140,8 @@ fn graded_rounded_polygon_gives_the_equispaced_map() {
 
 #[test]
 fn formula_scenes_keep_equispaced_nodes() {
-    // The paper's scenes (formula curves) get exactly today's node counts and no grading.
+    // The paper's scenes (formula curves) get exactly the equispaced node counts and no
+    // grading, even when grading is on.
     for file in [
         "scenes/paper-fig1.toml",
         "scenes/paper-fig2.toml",
@@ -150,7 +151,7 @@ fn formula_scenes_keep_equispaced_nodes() {
         let scene = Scene::load(root().join(file)).unwrap();
         let curves: Vec<&dyn Curve> = scene.region.boundaries().collect();
         let off = nodes::auto_plan_with(&curves, Grading::Off);
-        let on = nodes::auto_plan(&curves);
+        let on = nodes::auto_plan_with(&curves, Grading::GRADED);
         assert_eq!(on.counts, off.counts, "{file}: counts");
         assert!(on.gradings.iter().all(Option::is_none), "{file}: graded");
     }

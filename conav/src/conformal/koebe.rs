@@ -52,7 +52,8 @@ pub struct KoebeParams {
     pub max_refinements: usize,
     /// With `NodeCount::Auto`: whether boundaries may get graded nodes (a reparametrisation
     /// t = τ(u) that crowds nodes at corners and near other boundaries) where that needs fewer
-    /// nodes than equispaced ones. Fixed counts always get equispaced nodes.
+    /// nodes than equispaced ones (off by default, see [`Grading`]'s `Default`). Fixed counts
+    /// always get equispaced nodes.
     pub grading: Grading,
 }
 

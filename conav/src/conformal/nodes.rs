@@ -102,22 +102,30 @@ pub fn auto_nodes(curves: &[&dyn Curve]) -> Vec<usize> {
 }
 
 /// Whether [`auto_plan_with`] may grade node placement.
-#[derive(Clone, Copy, Debug, PartialEq)]
+///
+/// The default is off: measured on the shipped polygon, grid and atlas scenes (rounded 160-gons, the office,
+/// three rooms), the graded count was never below the equispaced one — Gaussian-smoothed
+/// polylines need the resolution of their rounding width wherever they turn at all, and grid
+/// contours are refined for their maps' boundary correspondence, not for the curve — while the
+/// attempt cost 1–7 % of a build (`benches/grading.rs`). [`Grading::GRADED`] turns it on.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub enum Grading {
     /// Equispaced parameter nodes on every boundary.
+    #[default]
     Off,
     /// A graded parametrisation where it needs fewer nodes than equispaced ones, with the
-    /// taper width N / `divisor` (see [`grading::BANDWIDTH_DIVISOR`]).
+    /// taper width N / `divisor` and the bending density's power `exponent` (see
+    /// [`grading::BANDWIDTH_DIVISOR`], [`grading::EXPONENT`]).
     Where { divisor: f64, exponent: f64 },
 }
 
-impl Default for Grading {
-    fn default() -> Self {
-        Grading::Where {
-            divisor: grading::BANDWIDTH_DIVISOR,
-            exponent: grading::EXPONENT,
-        }
-    }
+impl Grading {
+    /// Grading with the constants of [`grading`] ([`grading::BANDWIDTH_DIVISOR`],
+    /// [`grading::EXPONENT`]).
+    pub const GRADED: Grading = Grading::Where {
+        divisor: grading::BANDWIDTH_DIVISOR,
+        exponent: grading::EXPONENT,
+    };
 }
 
 /// Node counts per boundary (outer first) and, where it pays, the graded parametrisation
