@@ -12,6 +12,7 @@ use crate::report;
 use crate::scene::Scene;
 use conav::C64;
 use conav::atlas::Atlas as LibAtlas;
+use conav::atlas::Route;
 use conav::mission::AtlasMission;
 use conav::mission::atlas::{build_atlas, plan_atlas};
 use conav::transform::Transformation;
@@ -151,18 +152,7 @@ impl Atlas {
             .inner
             .route(start, goal)
             .map_err(|e| raise::<SimulationError>(&e))?;
-        let d = PyDict::new(py);
-        d.set_item("charts", route.charts())?;
-        d.set_item(
-            "local_goals",
-            PyArray1::from_vec(py, route.stages.iter().map(|s| s.goal).collect()),
-        )?;
-        d.set_item(
-            "balls",
-            PyArray1::from_vec(py, route.stages.iter().map(|s| s.ball).collect()),
-        )?;
-        d.set_item("length", route.length)?;
-        Ok(d)
+        route_dict(py, &route)
     }
 
     /// atlas.simulate() -> list[dict]
@@ -286,4 +276,20 @@ impl Atlas {
             self.inner.decomposition.doors.len()
         )
     }
+}
+
+/// A route as Python sees it: `charts`, `local_goals`, `balls` and `length`.
+pub(crate) fn route_dict<'py>(py: Python<'py>, route: &Route) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("charts", route.charts())?;
+    d.set_item(
+        "local_goals",
+        PyArray1::from_vec(py, route.stages.iter().map(|s| s.goal).collect()),
+    )?;
+    d.set_item(
+        "balls",
+        PyArray1::from_vec(py, route.stages.iter().map(|s| s.ball).collect()),
+    )?;
+    d.set_item("length", route.length)?;
+    Ok(d)
 }

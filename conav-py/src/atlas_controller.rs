@@ -21,8 +21,7 @@ use conav::mission::{
     AtlasControlError, AtlasController as LibController, AtlasStages, MissionParams,
 };
 use conav::scene::{RobotModel, RobotSpec};
-use numpy::PyArray1;
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyComplex, PyDict};
 use std::sync::Arc;
@@ -139,19 +138,7 @@ impl AtlasController {
     /// The route, as `Atlas.route` gives it: charts, local_goals, balls, length.
     #[getter]
     fn route<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let route = self.stages.route();
-        let d = PyDict::new(py);
-        d.set_item("charts", route.charts())?;
-        d.set_item(
-            "local_goals",
-            PyArray1::from_vec(py, route.stages.iter().map(|s| s.goal).collect()),
-        )?;
-        d.set_item(
-            "balls",
-            PyArray1::from_vec(py, route.stages.iter().map(|s| s.ball).collect()),
-        )?;
-        d.set_item("length", route.length)?;
-        Ok(d)
+        crate::atlas::route_dict(py, self.stages.route())
     }
 
     /// ctrl.command(state, velocity=None, *, dt=None) -> (command, chart)
@@ -204,18 +191,8 @@ impl AtlasController {
                 Ok((out, c.chart))
             }
             RobotModel::Unicycle => {
-                if state.is_instance_of::<PyComplex>() {
-                    return Err(PyTypeError::new_err(
-                        "state: a unicycle's state is a pose (x, y, theta) or (position, theta), got a complex number",
-                    ));
-                }
-                let poses = points::read_poses(state, "state")?;
-                let &[(position, heading)] = poses.poses.as_slice() else {
-                    return Err(PyValueError::new_err(format!(
-                        "state: an AtlasController takes one pose, got {}",
-                        poses.poses.len()
-                    )));
-                };
+                let (position, heading) =
+                    crate::controller::one_pose(state, "an AtlasController", "")?;
                 let speed = match velocity {
                     Some(v) => v.extract::<f64>().map_err(|_| {
                         PyTypeError::new_err(

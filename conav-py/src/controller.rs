@@ -200,18 +200,11 @@ impl Controller {
                 }
             }
             Robot::Unicycle(limited) => {
-                if state.is_instance_of::<PyComplex>() {
-                    return Err(PyTypeError::new_err(
-                        "state: a unicycle's state is a pose (x, y, theta) or (position, theta), got a complex number",
-                    ));
-                }
-                let poses = points::read_poses(state, "state")?;
-                let &[(position, heading)] = poses.poses.as_slice() else {
-                    return Err(PyValueError::new_err(format!(
-                        "state: a Controller takes one pose, got {} (Unicycle.command evaluates arrays)",
-                        poses.poses.len()
-                    )));
-                };
+                let (position, heading) = one_pose(
+                    state,
+                    "a Controller",
+                    " (Unicycle.command evaluates arrays)",
+                )?;
                 if !heading.is_finite() {
                     return Err(EvalError::new_err(format!(
                         "state: heading {heading} is not finite"
@@ -306,4 +299,22 @@ impl Controller {
     pub fn period(&self) -> f64 {
         self.dt.unwrap_or(0.0)
     }
+}
+
+/// The one pose a real-time controller (`who`) takes: (x, y, theta) or (position, theta);
+/// `hint` follows the count in the error for several poses.
+pub(crate) fn one_pose(state: &Bound<'_, PyAny>, who: &str, hint: &str) -> PyResult<(C64, f64)> {
+    if state.is_instance_of::<PyComplex>() {
+        return Err(PyTypeError::new_err(
+            "state: a unicycle's state is a pose (x, y, theta) or (position, theta), got a complex number",
+        ));
+    }
+    let poses = points::read_poses(state, "state")?;
+    let &[pose] = poses.poses.as_slice() else {
+        return Err(PyValueError::new_err(format!(
+            "state: {who} takes one pose, got {}{hint}",
+            poses.poses.len()
+        )));
+    };
+    Ok(pose)
 }
