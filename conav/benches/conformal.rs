@@ -131,5 +131,45 @@ fn scenes(c: &mut Criterion) {
     });
 }
 
-criterion_group!(conformal, benches, scenes);
+/// One Riemann–Hilbert solve (the interior map of an ellipse): with a fresh factorisation
+/// (row assembly + LU) and with the factors kept from a slightly different ellipse (row
+/// assembly + BiCGSTAB preconditioned by them), as in the later sweeps of the iteration.
+fn riemann_hilbert(c: &mut Criterion) {
+    use conav::conformal::neumann::{LuCache, solve_riemann_hilbert};
+    use conav::conformal::spectral::Spectral;
+    let ellipse = |n: usize, b: f64| -> (Vec<C64>, Vec<C64>) {
+        (0..n)
+            .map(|j| {
+                let s = 2.0 * std::f64::consts::PI * j as f64 / n as f64;
+                (
+                    C64::new(2.0 * s.cos(), b * s.sin()),
+                    C64::new(-2.0 * s.sin(), b * s.cos()),
+                )
+            })
+            .unzip()
+    };
+    let mut group = c.benchmark_group("riemann_hilbert");
+    group.sample_size(10);
+    for n in [1024, 2048] {
+        let sp = Spectral::new(n);
+        let (eta, deta) = ellipse(n, 1.0);
+        let a: Vec<C64> = eta.clone();
+        let mu: Vec<f64> = a.iter().map(|a| -a.norm().ln()).collect();
+        group.bench_function(BenchmarkId::new("fresh", n), |b| {
+            b.iter(|| {
+                let mut cache = LuCache::default();
+                black_box(solve_riemann_hilbert(&eta, &deta, &a, &mu, &sp, &mut cache))
+            })
+        });
+        let mut kept = LuCache::default();
+        let (eta0, deta0) = ellipse(n, 1.0 + 1e-6);
+        solve_riemann_hilbert(&eta0, &deta0, &eta0, &mu, &sp, &mut kept).expect("solves");
+        group.bench_function(BenchmarkId::new("kept", n), |b| {
+            b.iter(|| black_box(solve_riemann_hilbert(&eta, &deta, &a, &mu, &sp, &mut kept)))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(conformal, benches, scenes, riemann_hilbert);
 criterion_main!(conformal);
