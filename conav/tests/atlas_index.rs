@@ -2,7 +2,9 @@
 //! exact clearance): `charts_at`, `deepest_chart` and `chart_holds` must give exactly the
 //! brute-force answer on random points of the three-rooms sample and of a real map (the LSE
 //! arena), on points a hair's breadth either side of every chart's boundary, on cell edges and
-//! corners, off the grid and at NaN; the index built at load equals the one built at build.
+//! corners, off the grid and at NaN. A saved atlas carries its index (version 3): the index
+//! read at load equals the one built at build, as does the one a version-2 file (no index)
+//! builds again, and an index that does not fit the atlas is refused by name.
 
 use conav::C64;
 use conav::atlas::{Atlas, AtlasParams, Cover, samples};
@@ -229,7 +231,7 @@ fn cells_have_few_candidates() {
     }
 }
 
-/// A saved atlas, loaded again, has the same index.
+/// A saved atlas, loaded again, has the identical index, read from the file.
 #[test]
 fn loaded_atlas_has_the_same_index() {
     let atlas = three_rooms();
@@ -237,6 +239,13 @@ fn loaded_atlas_has_the_same_index() {
     atlas.save(&path).expect("save");
     let loaded =
         Atlas::load(&path, &samples::three_rooms(), 0.2, &AtlasParams::default()).expect("load");
+    assert!(
+        loaded.index == atlas.index,
+        "the loaded index differs ({} lists, built {})",
+        loaded.index.lists(),
+        atlas.index.lists()
+    );
+    assert_eq!(loaded.index.evaluations, 0, "the index was built, not read");
     let points: Vec<C64> = random_points(atlas, 5_000, 4)
         .into_iter()
         .chain(border_points(atlas, 50, 5))
@@ -249,4 +258,129 @@ fn loaded_atlas_has_the_same_index() {
         );
     }
     check(&loaded, &points, "three rooms, loaded");
+}
+
+/// The saved atlas's JSON, edited by `edit`, loaded for the three rooms.
+fn reload(edit: impl FnOnce(&mut serde_json::Value)) -> Result<Atlas, String> {
+    let mut value: serde_json::Value =
+        serde_json::from_str(&three_rooms().to_json().expect("to_json")).expect("JSON");
+    edit(&mut value);
+    Atlas::from_json(
+        &value.to_string(),
+        &samples::three_rooms(),
+        0.2,
+        &AtlasParams::default(),
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// A version-2 file has no index: the load builds it, identical to the build's.
+#[test]
+fn version_2_atlas_builds_the_same_index() {
+    let atlas = three_rooms();
+    let loaded = reload(|v| {
+        v.as_object_mut().expect("object").remove("index");
+        v["version"] = serde_json::json!(2);
+    })
+    .expect("a version-2 atlas loads");
+    assert!(loaded.index.evaluations > 0, "the index was not built");
+    assert!(
+        loaded.index == atlas.index,
+        "the index built at load differs ({} lists, built {})",
+        loaded.index.lists(),
+        atlas.index.lists()
+    );
+    // Version 3 needs its index; version 2 has none.
+    let err = reload(|v| {
+        v.as_object_mut().expect("object").remove("index");
+    })
+    .expect_err("version 3 without an index");
+    assert!(err.contains("version 3 without an \"index\""), "{err}");
+    let err = reload(|v| v["version"] = serde_json::json!(2)).expect_err("version 2, index");
+    assert!(err.contains("version 2 with an \"index\""), "{err}");
+}
+
+/// An index that does not fit the atlas — a chart that is not there, charts out of order,
+/// runs that miss cells or run past the grid, a list that is not there, a chart missing from
+/// the cell of its centre — is refused, naming the index and what is wrong.
+#[test]
+fn tampered_index_is_refused_by_name() {
+    let charts = three_rooms().charts.len();
+    let runs = |v: &serde_json::Value| v["index"]["cells"].as_array().expect("runs").len();
+    type Edit = Box<dyn Fn(&mut serde_json::Value)>;
+    let cases: Vec<(&str, Edit, String)> = vec![
+        (
+            "chart out of range",
+            Box::new(move |v| v["index"]["lists"][1][0][0] = serde_json::json!(charts)),
+            format!("names chart {charts}, and the atlas has {charts} charts"),
+        ),
+        (
+            "charts out of order",
+            Box::new(|v| {
+                let lists = v["index"]["lists"].as_array_mut().expect("lists");
+                let list = lists
+                    .iter_mut()
+                    .find(|l| l.as_array().expect("list").len() >= 2)
+                    .expect("a list of two charts");
+                list.as_array_mut().expect("list").reverse();
+            }),
+            "not in increasing order".to_string(),
+        ),
+        (
+            "list 0 not empty",
+            Box::new(|v| v["index"]["lists"][0] = serde_json::json!([[0, "whole"]])),
+            "must begin with the empty list".to_string(),
+        ),
+        (
+            "a run too few",
+            Box::new(|v| {
+                let cells = v["index"]["cells"].as_array_mut().expect("runs");
+                cells.truncate(cells.len() - 2);
+            }),
+            "the runs cover".to_string(),
+        ),
+        (
+            "a run too long",
+            Box::new(|v| {
+                let cells = v["index"]["cells"].as_array_mut().expect("runs");
+                let n = cells[1].as_u64().expect("count");
+                cells[1] = serde_json::json!(n + 1);
+            }),
+            "the runs cover more cells than the".to_string(),
+        ),
+        (
+            "half a run",
+            Box::new(|v| {
+                v["index"]["cells"]
+                    .as_array_mut()
+                    .expect("runs")
+                    .push(serde_json::json!(0))
+            }),
+            "not pairs".to_string(),
+        ),
+        (
+            "a list that is not there",
+            Box::new(|v| v["index"]["cells"][0] = serde_json::json!(1_000_000)),
+            "is on list 1000000".to_string(),
+        ),
+        (
+            "every cell on the empty list",
+            Box::new(move |v| {
+                let n = runs(v);
+                let cells = v["index"]["cells"].as_array_mut().expect("runs");
+                let total: u64 = (0..n / 2)
+                    .map(|k| cells[2 * k + 1].as_u64().expect("count"))
+                    .sum();
+                *cells = vec![serde_json::json!(0), serde_json::json!(total)];
+            }),
+            "does not list chart 0".to_string(),
+        ),
+    ];
+    for (what, edit, expected) in cases {
+        let err = reload(edit).expect_err(what);
+        assert!(
+            err.contains("saved chart index") && err.contains(&expected),
+            "{what}: {err}"
+        );
+    }
 }

@@ -292,10 +292,11 @@ fn a_saved_atlas_replays_its_cuts_and_checks_its_decomposition() {
     let object = v1.as_object_mut().unwrap();
     object.remove("splits");
     object.remove("decomposition");
+    object.remove("index");
     object.insert("version".to_string(), serde_json::json!(1));
     let loaded = plan.load_text(&v1.to_string()).unwrap();
     assert_eq!(loaded.charts.len(), uncut.charts.len());
-    v1["version"] = serde_json::json!(3);
+    v1["version"] = serde_json::json!(4);
     let err = plan.load_text(&v1.to_string()).unwrap_err().to_string();
-    assert!(err.contains("version 3"), "{err}");
+    assert!(err.contains("version 4"), "{err}");
 }

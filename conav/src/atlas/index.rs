@@ -2,9 +2,9 @@
 //! the cell — so a chart lookup tests the one to three charts of the point's cell instead of
 //! every chart (17–26 on the real maps).
 //!
-//! Built once per atlas (at build and at load) from each chart's signed distance to its own
-//! boundary, s(z) = +clearance inside the chart, −distance outside. s is 1-Lipschitz, so for a
-//! block of cells with centre c and circumradius ρ:
+//! Built once per atlas (at build; a saved atlas carries it) from each chart's signed distance
+//! to its own boundary, s(z) = +clearance inside the chart, −distance outside. s is
+//! 1-Lipschitz, so for a block of cells with centre c and circumradius ρ:
 //!
 //! ```text
 //! s(c) >  ρ + μ   every point of the block lies in the chart, more than μ from its boundary
@@ -24,7 +24,8 @@
 //! cell, and callers test them against every chart, which keeps the lookup exact everywhere.
 //!
 //! Storage: one list number per cell (u32) into a table of distinct candidate lists (a few
-//! hundred on a building: most cells share the list of the room they lie in).
+//! hundred on a building: most cells share the list of the room they lie in). A saved atlas
+//! stores the table and the cells' numbers (`saved_index`), so a load need not build it again.
 
 use super::chart::Chart;
 use crate::C64;
@@ -67,28 +68,30 @@ pub struct ChartIndex {
     /// empty.
     offsets: Vec<u32>,
     entries: Vec<Candidate>,
-    /// Signed-distance evaluations made by the build.
+    /// Signed-distance evaluations made by the build (0 for an index read from a saved atlas).
     pub evaluations: usize,
-    /// Wall time of the build.
+    /// Wall time of the build (or of the read, for an index read from a saved atlas).
     pub build_seconds: f64,
+}
+
+/// Two indexes are equal when they give every point the same candidates: same grid placement,
+/// same cells, same lists (the build's diagnostics, `evaluations` and `build_seconds`, aside).
+impl PartialEq for ChartIndex {
+    fn eq(&self, other: &ChartIndex) -> bool {
+        (self.width, self.height, self.origin, self.to_grid)
+            == (other.width, other.height, other.origin, other.to_grid)
+            && self.cells == other.cells
+            && self.offsets == other.offsets
+            && self.entries == other.entries
+    }
 }
 
 impl ChartIndex {
     /// The index of `charts` over the cells of `grid` (charts classified in parallel).
     pub fn build(grid: &OccupancyGrid, charts: &[Chart]) -> ChartIndex {
         let t0 = Instant::now();
-        let (width, height) = (grid.width(), grid.height());
-        let mut index = ChartIndex {
-            width,
-            height,
-            origin: grid.origin(),
-            to_grid: C64::from_polar(1.0, grid.yaw()).conj() / grid.resolution(),
-            cells: vec![0; width * height],
-            offsets: vec![0, 0],
-            entries: Vec::new(),
-            evaluations: 0,
-            build_seconds: 0.0,
-        };
+        let width = grid.width();
+        let mut index = ChartIndex::empty(grid);
         let blocks: Vec<(Vec<Block>, usize)> = charts
             .par_iter()
             .map(|chart| classify(grid, chart.region()))
@@ -122,12 +125,69 @@ impl ChartIndex {
                 }
             }
         }
-        for list in &lists[1..] {
-            index.entries.extend_from_slice(list);
-            index.offsets.push(index.entries.len() as u32);
-        }
+        index.push_lists(&lists[1..]);
         index.build_seconds = t0.elapsed().as_secs_f64();
         index
+    }
+
+    /// The index of `grid` with per cell its list number `cells[k]` into `lists` (list 0
+    /// empty, as every list's charts in increasing order): an index as a saved atlas stores it,
+    /// checked by the caller.
+    pub(super) fn from_lists(
+        grid: &OccupancyGrid,
+        lists: &[Vec<Candidate>],
+        cells: Vec<u32>,
+    ) -> ChartIndex {
+        assert!(
+            cells.len() == grid.width() * grid.height(),
+            "{} cell lists for a {}×{} grid",
+            cells.len(),
+            grid.width(),
+            grid.height()
+        );
+        assert!(
+            lists.first().is_some_and(Vec::is_empty),
+            "list 0 must be the empty list"
+        );
+        let mut index = ChartIndex::empty(grid);
+        index.cells = cells;
+        index.push_lists(&lists[1..]);
+        index
+    }
+
+    /// Every cell on the empty list 0.
+    fn empty(grid: &OccupancyGrid) -> ChartIndex {
+        let (width, height) = (grid.width(), grid.height());
+        ChartIndex {
+            width,
+            height,
+            origin: grid.origin(),
+            to_grid: C64::from_polar(1.0, grid.yaw()).conj() / grid.resolution(),
+            cells: vec![0; width * height],
+            offsets: vec![0, 0],
+            entries: Vec::new(),
+            evaluations: 0,
+            build_seconds: 0.0,
+        }
+    }
+
+    /// Appends `lists` as lists 1, 2, … after the empty list 0.
+    fn push_lists(&mut self, lists: &[Vec<Candidate>]) {
+        for list in lists {
+            self.entries.extend_from_slice(list);
+            self.offsets.push(self.entries.len() as u32);
+        }
+    }
+
+    /// Per cell (row-major from the bottom row), its list number into [`ChartIndex::list`].
+    pub(super) fn cell_lists(&self) -> &[u32] {
+        &self.cells
+    }
+
+    /// List `l`'s candidates (`l` < [`ChartIndex::lists`]; list 0 is empty).
+    #[inline]
+    pub(super) fn list(&self, l: usize) -> &[Candidate] {
+        &self.entries[self.offsets[l] as usize..self.offsets[l + 1] as usize]
     }
 
     /// The candidates of the cell holding `z` (every chart holding `z` is among them, in
@@ -140,8 +200,7 @@ impl ChartIndex {
         if !(col >= 0.0 && row >= 0.0 && col < self.width as f64 && row < self.height as f64) {
             return None;
         }
-        let list = self.cells[row as usize * self.width + col as usize] as usize;
-        Some(&self.entries[self.offsets[list] as usize..self.offsets[list + 1] as usize])
+        Some(self.list(self.cells[row as usize * self.width + col as usize] as usize))
     }
 
     /// How chart `chart` covers the cell of `z`: `None` if it holds no point of that cell;

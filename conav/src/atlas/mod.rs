@@ -13,6 +13,7 @@
 //! * [`run`] — a kinematic robot driven through the route, with its hand-overs.
 //! * [`figure`] — the atlas drawn: walls, chart outlines, doors, runs with balls and switches.
 //! * [`saved`] — saved atlases: every chart's region and map in one versioned JSON file.
+//! * `saved_index` — the chart index in a saved atlas: candidate lists, cells run-length encoded.
 //! * [`samples`] — synthetic buildings: a two-room dumbbell, a corridor with three rooms.
 //! * [`error`] — [`AtlasError`].
 //!
@@ -60,6 +61,7 @@ pub mod route;
 pub mod run;
 pub mod samples;
 pub mod saved;
+mod saved_index;
 
 pub use build::{Atlas, AtlasParams, Decomposed};
 pub use chart::{Chart, ChartParams, ChartReport};

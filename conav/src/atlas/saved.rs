@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! {
-//!   "format": "conav-atlas", "version": 2, "generator": "conav 0.1.0",
+//!   "format": "conav-atlas", "version": 3, "generator": "conav 0.1.0",
 //!   "grid": { "width", "height", "resolution", "origin", "cells": "fnv1a64:…" },
 //!   "robot_radius": 0.2,
 //!   "splits": [3, …],                       (pieces cut because their charts failed, in order)
@@ -11,7 +11,9 @@
 //!   "charts": [ { "piece", "center", "aspect", "crowding_estimate", "crowding", "clearance",
 //!                 "build_seconds", "outer": [[re, im], …], "holes": [[[re, im], …], …],
 //!                 "map": "<the chart's saved map, conformal::saved's format, as text>" }, … ],
-//!   "failed": [ { "piece", "stage": "workspace" | "map", "message" }, … ]
+//!   "failed": [ { "piece", "stage": "workspace" | "map", "message" }, … ],
+//!   "index": { "lists": [[], [[0, "whole"]], …], "cells": [list, count, …] }
+//!                                           (the chart index, version 3: see saved_index)
 //! }
 //! ```
 //!
@@ -21,15 +23,18 @@
 //! every cell) and the robot radius against the scene's, takes the grid's decomposition (a
 //! fast, deterministic step that the scene's atlas plan has already made: the routes need the
 //! pieces and doors), replays the build's cuts, checks the result against the saved
-//! decomposition stamp (another conav may decompose differently) and loads every chart's map.
-//! Version 1 files (no cuts, no stamp) are read too. NaN numbers (a cut piece's crowding
-//! estimate) are written as null.
+//! decomposition stamp (another conav may decompose differently), loads every chart's map and
+//! reads the chart index, checked against the charts and the grid (`saved_index`). Versions 1
+//! (no cuts, no stamp, no index) and 2 (no index) are read too, their index built again (3 s
+//! on a warehouse map of 1.7 million cells). NaN numbers (a cut piece's crowding estimate) are
+//! written as null.
 
 use super::build::{Atlas, AtlasParams, Decomposed};
 use super::chart::{Chart, ChartReport};
 use super::decompose::Decomposition;
 use super::error::AtlasError;
 use super::index::ChartIndex;
+use super::saved_index::SavedIndex;
 use crate::C64;
 use crate::conformal::ConformalMap;
 use crate::geometry::{Region, Shape, SmoothCurve};
@@ -41,9 +46,9 @@ use std::path::{Path, PathBuf};
 /// The `format` of a saved atlas.
 pub const ATLAS_FORMAT: &str = "conav-atlas";
 /// The version written and read.
-pub const ATLAS_VERSION: u64 = 2;
-/// Versions read: 1 (no `splits`, no `decomposition` stamp) and 2.
-const READ_VERSIONS: [u64; 2] = [1, 2];
+pub const ATLAS_VERSION: u64 = 3;
+/// Versions read: 1 (no `splits`, no `decomposition` stamp, no `index`), 2 (no `index`) and 3.
+const READ_VERSIONS: [u64; 3] = [1, 2, 3];
 
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -62,6 +67,9 @@ struct AtlasFile {
     build_seconds: f64,
     charts: Vec<ChartFile>,
     failed: Vec<FailedFile>,
+    /// The chart index (version 3).
+    #[serde(default)]
+    index: Option<SavedIndex>,
 }
 
 #[derive(Serialize, Deserialize, PartialEq)]
@@ -134,6 +142,8 @@ pub enum SavedAtlasError {
          decomposes it into {here}: build it again"
     )]
     OtherDecomposition { saved: String, here: String },
+    #[error("the saved chart index does not fit the atlas: {0}; save the atlas again")]
+    Index(String),
 }
 
 impl Atlas {
@@ -200,6 +210,7 @@ impl Atlas {
             build_seconds: self.build_seconds,
             charts,
             failed,
+            index: Some(SavedIndex::of(&self.index)),
         };
         Ok(serde_json::to_string(&file).expect("the atlas file is plain data") + "\n")
     }
@@ -287,6 +298,13 @@ impl Atlas {
             return Err(SavedAtlasError::Format(format!(
                 "version {}, this conav reads versions {READ_VERSIONS:?}",
                 file.version
+            )));
+        }
+        if file.index.is_some() != (file.version >= 3) {
+            return Err(SavedAtlasError::Format(format!(
+                "version {} {} an \"index\"",
+                file.version,
+                if file.version >= 3 { "without" } else { "with" }
             )));
         }
         let mut decomposed = decomposed;
@@ -387,7 +405,12 @@ impl Atlas {
                 },
             })
             .collect();
-        let index = ChartIndex::build(&cleaned, &charts);
+        let index = match file.index {
+            Some(saved) => saved
+                .into_index(&cleaned, &charts)
+                .map_err(SavedAtlasError::Index)?,
+            None => ChartIndex::build(&cleaned, &charts),
+        };
         Ok(Atlas {
             grid: cleaned,
             field,
