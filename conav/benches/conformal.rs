@@ -133,7 +133,7 @@ fn scenes(c: &mut Criterion) {
 
 /// One Riemann–Hilbert solve (the interior map of an ellipse): with a fresh factorisation
 /// (row assembly + LU) and with the factors kept from a slightly different ellipse (row
-/// assembly + BiCGSTAB preconditioned by them), as in the later sweeps of the iteration.
+/// assembly + iterative refinement with them), as in the later sweeps of the iteration.
 fn riemann_hilbert(c: &mut Criterion) {
     use conav::conformal::neumann::{LuCache, solve_riemann_hilbert};
     use conav::conformal::spectral::Spectral;

@@ -105,8 +105,8 @@ pub struct KoebeReport {
     pub resolution: Vec<f64>,
     /// Builds with doubled node counts after a failed resolution check.
     pub refinements: usize,
-    /// Dense LU factorisations in the final build, and solves answered instead by BiCGSTAB
-    /// preconditioned with kept factors (work counts; the name is kept for saved maps).
+    /// Dense LU factorisations in the final build, and solves answered instead by iterative
+    /// refinement with the previous sweep's factors (work counts).
     pub factorizations: usize,
     pub refined_solves: usize,
     /// Wall time of the whole build, all refinements included.

@@ -20,11 +20,8 @@
 
 use std::f64::consts::PI;
 
-use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::solvers::{PartialPivLu, Solve};
-use faer::matrix_free::bicgstab::{BicgParams, bicgstab, bicgstab_scratch};
-use faer::matrix_free::{IdentityPrecond, InitialGuessStatus, LinOp, Precond};
-use faer::{Col, Mat, MatMut, MatRef, Par};
+use faer::{Col, Mat, MatRef};
 use rayon::prelude::*;
 
 use super::cauchy::{Kernel, detect, dispatch};
@@ -130,19 +127,16 @@ pub fn solve_riemann_hilbert(
 /// A factorisation of I − N kept from an earlier solve on the same boundary.
 ///
 /// In the Koebe iteration a boundary's matrix changes from one sweep to the next by about the
-/// change of the iteration, so after the first sweeps the factors of an earlier matrix are an
-/// excellent preconditioner for the new one: BiCGSTAB right-preconditioned with them reaches
-/// the new solution to rounding in a few O(n²) steps instead of an O(n³) factorisation. A
-/// Krylov method rather than plain iterative refinement, because where the boundaries crowd
-/// the kept factors invert the new matrix well except on a few directions, along which
-/// refinement diverges while BiCGSTAB removes them in about as many steps. When BiCGSTAB does
-/// not reach a direct solve's residual in [`MAX_KRYLOV_STEPS`], the matrix is factored afresh.
+/// change of the iteration, so after the first sweeps the previous LU factors are an excellent
+/// approximate inverse: iterative refinement with them (residuals with the new matrix) reaches
+/// the new solution to rounding in a few O(n²) steps instead of an O(n³) factorisation. When
+/// the refinement does not contract fast enough, the matrix is factored afresh.
 #[derive(Default)]
 pub struct LuCache {
     lu: Option<PartialPivLu<f64>>,
     /// Fresh factorisations done.
     pub factorizations: usize,
-    /// Solves answered by BiCGSTAB with kept factors.
+    /// Solves answered by refinement with kept factors.
     pub reuses: usize,
 }
 
@@ -156,16 +150,17 @@ impl std::fmt::Debug for LuCache {
     }
 }
 
-/// BiCGSTAB steps tried with kept factors before factoring afresh: each costs two products
-/// with the matrix and two solves with the factors, about 1/40 of a factorisation at n = 2048.
-const MAX_KRYLOV_STEPS: usize = 10;
+/// Refinement steps tried with kept factors before factoring afresh.
+const MAX_REFINEMENTS: usize = 8;
+/// Each refinement step must shrink the correction at least this much.
+const REFINE_CONTRACTION: f64 = 0.25;
 
 impl LuCache {
     /// Solves A x = b where `at` holds Aᵀ (column-major).
     fn solve(&mut self, at: MatRef<'_, f64>, b: &[f64]) -> Vec<f64> {
         let n = b.len();
         if let Some(lu) = &self.lu
-            && let Some(x) = krylov(lu, at, b)
+            && let Some(x) = refine(lu, at, b)
         {
             self.reuses += 1;
             return x;
@@ -179,81 +174,33 @@ impl LuCache {
     }
 }
 
-/// The solution of A x = b (`at` = Aᵀ) by BiCGSTAB right-preconditioned with the factors of
-/// an earlier Aᵀ; `None` unless it is finite and its true residual is at the level of a
-/// direct solve's: ‖b − A x‖∞ ≤ 64 ε (‖A‖∞ ‖x‖∞ + ‖b‖∞).
-fn krylov(lu: &PartialPivLu<f64>, at: MatRef<'_, f64>, b: &[f64]) -> Option<Vec<f64>> {
+/// Iterative refinement of A x = b with approximate factors `lu` (of an earlier Aᵀ); `None`
+/// if it does not converge to rounding quickly.
+fn refine(lu: &PartialPivLu<f64>, at: MatRef<'_, f64>, b: &[f64]) -> Option<Vec<f64>> {
     let n = b.len();
-    let a = at.transpose();
-    let precond = KeptFactors { lu, n };
-    let identity = IdentityPrecond { dim: n };
-    let rhs = Col::<f64>::from_fn(n, |i| b[i]);
-    let mut x = Mat::<f64>::zeros(n, 1);
-    let params = BicgParams {
-        // faer 0.24 leaves the first residual unset with `InitialGuessStatus::Zero`: start
-        // from an explicit zero instead.
-        initial_guess: InitialGuessStatus::MaybeNonZero,
-        abs_tolerance: 0.0,
-        rel_tolerance: 4.0 * f64::EPSILON,
-        max_iters: MAX_KRYLOV_STEPS,
-        ..Default::default()
-    };
-    let mut buffer = MemBuffer::new(bicgstab_scratch(identity, &precond, a, 1, Par::Seq));
-    // Whether BiCGSTAB deems itself converged does not matter: the true residual decides.
-    let _ = bicgstab(
-        x.as_mut(),
-        identity,
-        &precond,
-        a,
-        rhs.as_mat(),
-        params,
-        |_| {},
-        Par::Seq,
-        MemStack::new(&mut buffer),
-    );
-    let x = x.col(0);
-    let residual = &rhs - a * x;
-    let max_abs = |v: &mut dyn Iterator<Item = f64>| v.fold(0.0f64, |m, e| m.max(e.abs()));
-    let a_norm = (0..n)
-        .map(|i| at.col(i).iter().map(|e| e.abs()).sum::<f64>())
-        .fold(0.0f64, f64::max);
-    let x_norm = max_abs(&mut x.iter().copied());
-    let bound = 64.0 * f64::EPSILON * (a_norm * x_norm + max_abs(&mut b.iter().copied()));
-    let finite = x.iter().all(|v| v.is_finite());
-    (finite && max_abs(&mut residual.iter().copied()) <= bound).then(|| x.iter().copied().collect())
+    let b = Col::<f64>::from_fn(n, |i| b[i]);
+    let mut x = lu.solve_transpose(&b);
+    let scale = x
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
+    let mut previous = f64::INFINITY;
+    for _ in 0..MAX_REFINEMENTS {
+        // r = b − A x with A = atᵀ (a dense matrix-vector product).
+        let r = &b - at.transpose() * &x;
+        let d = lu.solve_transpose(&r);
+        let size = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        x += &d;
+        if size <= 4.0 * f64::EPSILON * scale {
+            return Some(x.iter().copied().collect());
+        }
+        if size > REFINE_CONTRACTION * previous {
+            return None;
+        }
+        previous = size;
+    }
+    None
 }
-
-/// Kept factors of an earlier Aᵀ as BiCGSTAB's preconditioner v ↦ A⁻¹v.
-#[derive(Debug)]
-struct KeptFactors<'a> {
-    lu: &'a PartialPivLu<f64>,
-    n: usize,
-}
-
-impl LinOp<f64> for KeptFactors<'_> {
-    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
-        StackReq::EMPTY
-    }
-
-    fn nrows(&self) -> usize {
-        self.n
-    }
-
-    fn ncols(&self) -> usize {
-        self.n
-    }
-
-    fn apply(&self, mut out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _: Par, _: &mut MemStack) {
-        out.copy_from(rhs);
-        self.lu.solve_transpose_in_place(out);
-    }
-
-    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, st: &mut MemStack) {
-        self.apply(out, rhs, par, st);
-    }
-}
-
-impl Precond<f64> for KeptFactors<'_> {}
 
 /// Rows at which the constant c is evaluated.
 const C_SAMPLES: usize = 16;
