@@ -24,7 +24,6 @@ use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{Col, Mat, MatRef};
 use rayon::prelude::*;
 
-use super::cauchy::{Kernel, detect, dispatch};
 use super::spectral::Spectral;
 use crate::C64;
 
@@ -61,26 +60,24 @@ pub fn solve_riemann_hilbert(
         mu.len()
     );
     let h = 2.0 * PI / n as f64;
-    // h/(2π)·cot((s_i − s_j)/2) depends only on (i − j) mod n; stored reversed and doubled,
-    // so that row i reads it at n − i + j, increasing with j.
-    let scale = h / (2.0 * PI);
-    let cot: Vec<f64> = (0..2 * n)
-        .map(|v| match (2 * n - v) % n {
-            0 => 0.0,
-            d => scale / (PI * d as f64 / n as f64).tan(),
+    // cot((s_i − s_j)/2) depends only on (i − j) mod n.
+    let cot: Vec<f64> = (0..n)
+        .map(|d| {
+            if d == 0 {
+                0.0
+            } else {
+                1.0 / (PI * d as f64 / n as f64).tan()
+            }
         })
         .collect();
     // g_j = h/π · η′_j / A_j, so that h·K(s_i, s_j) = A_i·g_j/(η_j − η_i).
     let g: Vec<C64> = deta.iter().zip(a).map(|(d, a)| d / a * (h / PI)).collect();
     let row = Row {
-        eta_re: eta.iter().map(|z| z.re).collect(),
-        eta_im: eta.iter().map(|z| z.im).collect(),
-        g_re: g.iter().map(|z| z.re).collect(),
-        g_im: g.iter().map(|z| z.im).collect(),
         eta,
         a,
-        cot,
-        kernel: detect(),
+        g: &g,
+        cot: &cot,
+        h,
     };
 
     // Row i of I − N is stored as column i (the transpose, column-major), so rows are
@@ -205,123 +202,60 @@ fn refine(lu: &PartialPivLu<f64>, at: MatRef<'_, f64>, b: &[f64]) -> Option<Vec<
 /// Rows at which the constant c is evaluated.
 const C_SAMPLES: usize = 16;
 
-/// What one row of the discretised kernels needs: nodes and g by components (the row loop
-/// is laid out for SIMD), the reversed cot table, the instruction set to use.
+/// What one row of the discretised kernels needs.
 struct Row<'a> {
     eta: &'a [C64],
     a: &'a [C64],
-    eta_re: Vec<f64>,
-    eta_im: Vec<f64>,
-    g_re: Vec<f64>,
-    g_im: Vec<f64>,
-    /// h/(2π)·cot((s_i − s_j)/2) at index n − i + j.
-    cot: Vec<f64>,
-    kernel: Kernel,
+    g: &'a [C64],
+    cot: &'a [f64],
+    h: f64,
 }
 
 impl Row<'_> {
+    /// h·K(s_i, s_j) for j ≠ i.
+    #[inline(always)]
+    fn kernel(&self, i: usize, j: usize) -> C64 {
+        self.a[i] * self.g[j] / (self.eta[j] - self.eta[i])
+    }
+
+    /// h·M₁(s_i, s_j) for j ≠ i: the real part with the cot singularity removed.
+    #[inline(always)]
+    fn m1(&self, i: usize, j: usize, q: C64) -> f64 {
+        let n = self.eta.len();
+        q.re + self.cot[(i + n - j) % n] * (self.h / (2.0 * PI))
+    }
+
     /// Writes row i of I − N into `out` (diagonal from the row sum N·1 = −1) and returns
     /// (M₁ f)_i (diagonal from M₁·1 = 0).
     fn assemble(&self, i: usize, out: &mut [f64], f: &[f64]) -> f64 {
-        let n = self.eta.len();
-        let (z, a) = (self.eta[i], self.a[i]);
-        let cot = &self.cot[n - i..2 * n - i];
-        let mut sums = Sums::default();
-        // Columns j < i, then j > i: the diagonal is left out of the loops.
-        for range in [0..i, i + 1..n] {
-            let span = Span {
-                eta_re: &self.eta_re[range.clone()],
-                eta_im: &self.eta_im[range.clone()],
-                g_re: &self.g_re[range.clone()],
-                g_im: &self.g_im[range.clone()],
-                cot: &cot[range.clone()],
-                f: &f[range.clone()],
-            };
-            let out = &mut out[range];
-            let part = dispatch!(self.kernel, row_span(
-                span: &Span<'_> = &span, out: &mut [f64] = out, z: C64 = z, a: C64 = a
-            ) -> Sums);
-            sums.n += part.n;
-            sums.m1 += part.m1;
-            sums.m1_f += part.m1_f;
+        let (mut n_sum, mut m1_sum, mut m1_f) = (0.0, 0.0, 0.0);
+        for j in 0..out.len() {
+            if j == i {
+                continue;
+            }
+            let q = self.kernel(i, j);
+            let m = self.m1(i, j, q);
+            out[j] = -q.im;
+            n_sum += q.im;
+            m1_sum += m;
+            m1_f += m * f[j];
         }
         // N_ii = −1 − Σ_{j≠i} N_ij, so (I − N)_ii = 2 + Σ_{j≠i} N_ij; M₁_ii = −Σ_{j≠i} M₁_ij.
-        out[i] = 2.0 + sums.n;
-        sums.m1_f - sums.m1 * f[i]
+        out[i] = 2.0 + n_sum;
+        m1_f - m1_sum * f[i]
     }
 
     /// (M₁ f)_i, recomputing row i.
     fn m1_dot(&self, i: usize, f: &[f64]) -> f64 {
-        let mut scratch = vec![0.0; f.len()];
-        self.assemble(i, &mut scratch, f)
-    }
-}
-
-/// One contiguous run of columns of a row.
-struct Span<'a> {
-    eta_re: &'a [f64],
-    eta_im: &'a [f64],
-    g_re: &'a [f64],
-    g_im: &'a [f64],
-    cot: &'a [f64],
-    f: &'a [f64],
-}
-
-/// Σ N_ij, Σ M₁_ij and Σ M₁_ij f_j over a run of columns.
-#[derive(Clone, Copy, Default)]
-struct Sums {
-    n: f64,
-    m1: f64,
-    m1_f: f64,
-}
-
-/// Columns per step of [`row_span`]: independent partial sums the compiler keeps in vectors.
-const ROW_LANES: usize = 8;
-
-/// Writes −N_ij = −Im(A_i g_j/(η_j − z)) for the columns of `span` into `out` and returns
-/// the sums of N_ij, of M₁_ij = Re(A_i g_j/(η_j − z)) + cot_ij and of M₁_ij f_j.
-#[inline(always)]
-fn row_span(span: &Span<'_>, out: &mut [f64], z: C64, a: C64) -> Sums {
-    let len = out.len();
-    let (er, ei, gr, gi) = (
-        &span.eta_re[..len],
-        &span.eta_im[..len],
-        &span.g_re[..len],
-        &span.g_im[..len],
-    );
-    let (cot, f) = (&span.cot[..len], &span.f[..len]);
-    let mut acc = [[0.0f64; ROW_LANES]; 3];
-    // One column j into partial sum `lane` (a macro, so that the loop body is inlined).
-    macro_rules! column {
-        ($j:expr, $lane:expr) => {{
-            let (j, lane) = ($j, $lane);
-            // A_i g_j / d with d = η_j − z, as A_i g_j conj(d) / |d|².
-            let (dr, di) = (er[j] - z.re, ei[j] - z.im);
-            let (pr, pi) = (a.re * gr[j] - a.im * gi[j], a.re * gi[j] + a.im * gr[j]);
-            let inv = 1.0 / (dr * dr + di * di);
-            let qr = (pr * dr + pi * di) * inv;
-            let qi = (pi * dr - pr * di) * inv;
-            let m = qr + cot[j];
-            out[j] = -qi;
-            acc[0][lane] += qi;
-            acc[1][lane] += m;
-            acc[2][lane] += m * f[j];
-        }};
-    }
-    let full = len - len % ROW_LANES;
-    for base in (0..full).step_by(ROW_LANES) {
-        for lane in 0..ROW_LANES {
-            column!(base + lane, lane);
+        let (mut m1_sum, mut m1_f) = (0.0, 0.0);
+        for (j, &fj) in f.iter().enumerate() {
+            if j != i {
+                let m = self.m1(i, j, self.kernel(i, j));
+                m1_sum += m;
+                m1_f += m * fj;
+            }
         }
-    }
-    for j in full..len {
-        column!(j, 0);
-    }
-    let total = |v: &[f64; ROW_LANES]| v.iter().sum::<f64>();
-    Sums {
-        n: total(&acc[0]),
-        m1: total(&acc[1]),
-        m1_f: total(&acc[2]),
+        m1_f - m1_sum * f[i]
     }
 }
 
@@ -340,52 +274,6 @@ mod tests {
                 )
             })
             .unzip()
-    }
-
-    #[test]
-    fn assembled_rows_are_the_kernel_entries() {
-        // n = 37: runs of every length mod 8 on both sides of the diagonal.
-        let n = 37;
-        let (eta, deta) = ellipse(n, 0.7);
-        let a: Vec<C64> = eta.iter().map(|z| z - C64::new(0.1, 0.05)).collect();
-        let f: Vec<f64> = (0..n).map(|j| (j as f64 * 0.3).sin()).collect();
-        let h = 2.0 * PI / n as f64;
-        let g: Vec<C64> = deta.iter().zip(&a).map(|(d, a)| d / a * (h / PI)).collect();
-        let scale = h / (2.0 * PI);
-        let row = Row {
-            eta_re: eta.iter().map(|z| z.re).collect(),
-            eta_im: eta.iter().map(|z| z.im).collect(),
-            g_re: g.iter().map(|z| z.re).collect(),
-            g_im: g.iter().map(|z| z.im).collect(),
-            eta: &eta,
-            a: &a,
-            cot: (0..2 * n)
-                .map(|v| match (2 * n - v) % n {
-                    0 => 0.0,
-                    d => scale / (PI * d as f64 / n as f64).tan(),
-                })
-                .collect(),
-            kernel: detect(),
-        };
-        let mut out = vec![0.0; n];
-        for i in 0..n {
-            let m1_f = row.assemble(i, &mut out, &f);
-            let (mut n_sum, mut m1_sum, mut m1_dot) = (0.0, 0.0, 0.0);
-            for j in (0..n).filter(|&j| j != i) {
-                let q = a[i] * g[j] / (eta[j] - eta[i]);
-                let d = (i + n - j) % n;
-                let m = q.re + scale / (PI * d as f64 / n as f64).tan();
-                assert!((out[j] + q.im).abs() <= 1e-15 * q.norm(), "N[{i}][{j}]");
-                n_sum += q.im;
-                m1_sum += m;
-                m1_dot += m * f[j];
-            }
-            assert!((out[i] - 2.0 - n_sum).abs() < 1e-14, "diagonal {i}");
-            assert!(
-                (m1_f - (m1_dot - m1_sum * f[i])).abs() < 1e-14,
-                "M1 f row {i}"
-            );
-        }
     }
 
     #[test]
