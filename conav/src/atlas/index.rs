@@ -36,8 +36,9 @@ use rayon::prelude::*;
 use std::collections::HashMap;
 use std::time::Instant;
 
-/// How much of a cell a candidate chart covers.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+/// How much of a cell a candidate chart covers (saved as "whole" / "border").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Cover {
     /// Every point of the cell lies in the chart, more than half a cell from its boundary.
     Whole,

@@ -28,34 +28,15 @@ use std::time::Instant;
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct SavedIndex {
-    lists: Vec<Vec<(usize, SavedCover)>>,
+    lists: Vec<Vec<(usize, Cover)>>,
     cells: Vec<u32>,
-}
-
-#[derive(Clone, Copy, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-enum SavedCover {
-    Whole,
-    Border,
 }
 
 impl SavedIndex {
     /// The saved form of `index`.
     pub(super) fn of(index: &ChartIndex) -> SavedIndex {
         let lists = (0..index.lists())
-            .map(|l| {
-                index
-                    .list(l)
-                    .iter()
-                    .map(|c| {
-                        let cover = match c.cover {
-                            Cover::Whole => SavedCover::Whole,
-                            Cover::Border => SavedCover::Border,
-                        };
-                        (c.chart, cover)
-                    })
-                    .collect()
-            })
+            .map(|l| index.list(l).iter().map(|c| (c.chart, c.cover)).collect())
             .collect();
         let mut cells = Vec::new();
         for run in index.cell_lists().chunk_by(|a, b| a == b) {
@@ -96,10 +77,6 @@ impl SavedIndex {
                             return Err(format!("list {l}: charts not in increasing order"));
                         }
                         previous = Some(chart);
-                        let cover = match cover {
-                            SavedCover::Whole => Cover::Whole,
-                            SavedCover::Border => Cover::Border,
-                        };
                         Ok(Candidate { chart, cover })
                     })
                     .collect::<Result<Vec<_>, _>>()
