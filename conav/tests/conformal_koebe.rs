@@ -240,6 +240,42 @@ fn too_few_nodes_is_reported_not_returned() {
     }
 }
 
+/// `max_nodes` caps the automatic counts, at the start and at every refinement: a domain whose
+/// boundaries need more than the cap gets no more, and fails honestly rather than refining.
+#[test]
+fn automatic_node_counts_keep_to_max_nodes() {
+    let dom = CircleDomain {
+        phi: Univalent::Koebe(C64::new(0.35, 0.0)),
+        holes: holes(3),
+    };
+    let free = build(&dom, &KoebeParams::default());
+    let needed = free.report().nodes.iter().copied().max().expect("boundaries");
+    assert!(needed > 64, "the domain needs {needed} nodes");
+    let outer = dom.outer();
+    let obstacles = dom.obstacles();
+    let refs: Vec<&dyn Curve> = obstacles.iter().map(|c| c as &dyn Curve).collect();
+    let domain = Domain {
+        outer: &outer,
+        obstacles: refs,
+        obstacle_points: dom.holes.iter().map(|&(c, _)| dom.phi.f(c)).collect(),
+        center: C64::new(0.0, 0.0),
+    };
+    let capped = KoebeParams {
+        max_nodes: 64,
+        ..KoebeParams::default()
+    };
+    let report = match ComposedMap::compute(&domain, &capped, &mut |_| {}) {
+        Ok(map) => map.report().clone(),
+        Err(conav::conformal::KoebeError::NoConvergence { report, .. }) => *report,
+        Err(e) => panic!("unexpected error {e}"),
+    };
+    assert!(
+        report.nodes.iter().all(|&n| n <= 64),
+        "nodes {:?} above the cap of 64",
+        report.nodes
+    );
+}
+
 #[test]
 fn compact_evaluator_agrees_with_composition_and_exact_map() {
     let dom = CircleDomain {

@@ -20,7 +20,8 @@ use crate::occupancy::{
     Cell, CellIndex, DEFAULT_SMOOTHING_CELLS, GridParams, OccupancyGrid, grid_workspace,
 };
 use crate::transform::{Location, Transformation};
-use rayon::prelude::*;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering as AtomicOrdering};
 use std::time::Instant;
 
 /// What the build of one chart found.
@@ -105,7 +106,15 @@ pub struct ChartParams {
     pub overlap: f64,
     pub grid: GridParams,
     pub koebe: KoebeParams,
+    /// The most nodes a boundary of a chart may get (of an atlas of more than one piece): a
+    /// piece that needs more is cut in two ([`super::Atlas::build`]).
+    pub max_nodes: usize,
 }
+
+/// Default [`ChartParams::max_nodes`]. Why: every chart that converged on the real maps had at
+/// most 2048 nodes per boundary; a chart refined to 4096 (nav2 warehouse piece 11: 36 s,
+/// 810 MB peak) stagnated there too, and its two halves built in 3 s.
+pub const DEFAULT_CHART_MAX_NODES: usize = 2048;
 
 impl Default for ChartParams {
     fn default() -> Self {
@@ -113,6 +122,7 @@ impl Default for ChartParams {
             overlap: 1.0,
             grid: GridParams::default(),
             koebe: KoebeParams::default(),
+            max_nodes: DEFAULT_CHART_MAX_NODES,
         }
     }
 }
@@ -173,86 +183,120 @@ const CROP_MARGIN: usize = 3;
 
 /// Builds the charts of `decomposition` on `grid` (in parallel) — every piece's, or those of
 /// `only` — each one's result in piece order (in the order of `only`).
+///
+/// The pieces are handed to the threads largest first (longest-processing-time order: one
+/// large chart takes most of a build, and started last it would run alone at the end).
 pub fn build_charts(
     grid: &OccupancyGrid,
     decomposition: &Decomposition,
     params: &ChartParams,
     only: Option<&[usize]>,
 ) -> Vec<Result<Chart, AtlasError>> {
-    let single = decomposition.pieces.len() == 1;
-    let res = grid.resolution();
     let which: Vec<usize> = match only {
         Some(list) => list.to_vec(),
         None => (0..decomposition.pieces.len()).collect(),
     };
-    which
-        .into_par_iter()
-        .map(|i| {
-            let t0 = Instant::now();
-            let piece = &decomposition.pieces[i];
-            // The trace is at level r + res/2: a piece whose best cell is not clearly above
-            // it holds no robot position worth a chart.
-            let peak = piece.peak_clearance - std::f64::consts::FRAC_1_SQRT_2 * res;
-            if !single && peak < decomposition.robot_radius + res {
-                return Err(AtlasError::ChartWorkspace {
-                    chart: i,
-                    message: format!(
-                        "too small for the robot: clearance {peak:.3} at its best cell ({:.3}, {:.3})",
-                        piece.peak.re, piece.peak.im
-                    ),
-                });
-            }
-            let masked;
-            let chart_grid = if single {
-                grid
-            } else {
-                masked = chart_grid(grid, decomposition, i, params.overlap);
-                &masked
-            };
-            let seeds = [(format!("chart {i} centre"), piece.peak)];
-            let mut grid_params = params.grid;
-            if !single && grid_params.smoothing.is_none() {
-                grid_params.smoothing = Some((DEFAULT_SMOOTHING_CELLS * res).max(MIN_CHART_SMOOTHING));
-            }
-            let space =
-                grid_workspace(chart_grid, decomposition.robot_radius, &seeds, &grid_params)
-                    .map_err(|e| AtlasError::ChartWorkspace {
-                        chart: i,
-                        message: e.to_string(),
-                    })?;
-            let region = space
-                .region("chart contour")
-                .map_err(|e| AtlasError::ChartWorkspace {
-                    chart: i,
-                    message: e.to_string(),
-                })?;
-            let center = if region.locate(piece.peak) == Location::Inside {
-                piece.peak
-            } else {
-                region.default_center()
-            };
-            let map = ConformalMap::compute(&region, Some(center), &params.koebe, &mut |_| {})
-                .map_err(|e| AtlasError::ChartMap {
-                    chart: i,
-                    message: e.to_string(),
-                })?;
-            let crowding = measured_crowding(grid, decomposition, i, &map, center);
-            let report = ChartReport::new(
-                &map,
-                piece.aspect,
-                piece.crowding_estimate(),
-                crowding,
-                space.clearance,
-                t0.elapsed().as_secs_f64(),
-            );
-            Ok(Chart {
-                piece: i,
-                center,
-                map,
-                report,
-            })
+    let mut order: Vec<usize> = (0..which.len()).collect();
+    order.sort_by_key(|&k| std::cmp::Reverse(decomposition.pieces[which[k]].cells));
+    let slots: Vec<Mutex<Option<Result<Chart, AtlasError>>>> =
+        which.iter().map(|_| Mutex::new(None)).collect();
+    let next = AtomicUsize::new(0);
+    rayon::scope(|scope| {
+        for _ in 0..rayon::current_num_threads().min(which.len()) {
+            scope.spawn(|_| {
+                while let Some(&k) = order.get(next.fetch_add(1, AtomicOrdering::Relaxed)) {
+                    let built = build_chart(grid, decomposition, params, which[k]);
+                    *slots[k].lock().unwrap_or_else(|e| e.into_inner()) = Some(built);
+                }
+            });
+        }
+    });
+    slots
+        .into_iter()
+        .map(|slot| {
+            slot.into_inner()
+                .unwrap_or_else(|e| e.into_inner())
+                .expect("every piece was taken by a thread")
         })
         .collect()
+}
+
+/// Builds the chart of piece `i` of `decomposition` on `grid`.
+fn build_chart(
+    grid: &OccupancyGrid,
+    decomposition: &Decomposition,
+    params: &ChartParams,
+    i: usize,
+) -> Result<Chart, AtlasError> {
+    let single = decomposition.pieces.len() == 1;
+    let res = grid.resolution();
+    let t0 = Instant::now();
+    let piece = &decomposition.pieces[i];
+    // The trace is at level r + res/2: a piece whose best cell is not clearly above
+    // it holds no robot position worth a chart.
+    let peak = piece.peak_clearance - std::f64::consts::FRAC_1_SQRT_2 * res;
+    if !single && peak < decomposition.robot_radius + res {
+        return Err(AtlasError::ChartWorkspace {
+            chart: i,
+            message: format!(
+                "too small for the robot: clearance {peak:.3} at its best cell ({:.3}, {:.3})",
+                piece.peak.re, piece.peak.im
+            ),
+        });
+    }
+    let masked;
+    let chart_grid = if single {
+        grid
+    } else {
+        masked = chart_grid(grid, decomposition, i, params.overlap);
+        &masked
+    };
+    let seeds = [(format!("chart {i} centre"), piece.peak)];
+    let mut grid_params = params.grid;
+    if !single && grid_params.smoothing.is_none() {
+        grid_params.smoothing = Some((DEFAULT_SMOOTHING_CELLS * res).max(MIN_CHART_SMOOTHING));
+    }
+    let space = grid_workspace(chart_grid, decomposition.robot_radius, &seeds, &grid_params)
+        .map_err(|e| AtlasError::ChartWorkspace {
+            chart: i,
+            message: e.to_string(),
+        })?;
+    let region = space
+        .region("chart contour")
+        .map_err(|e| AtlasError::ChartWorkspace {
+            chart: i,
+            message: e.to_string(),
+        })?;
+    let center = if region.locate(piece.peak) == Location::Inside {
+        piece.peak
+    } else {
+        region.default_center()
+    };
+    let mut koebe = params.koebe.clone();
+    if !single {
+        koebe.max_nodes = koebe.max_nodes.min(params.max_nodes);
+    }
+    let map = ConformalMap::compute(&region, Some(center), &koebe, &mut |_| {}).map_err(|e| {
+        AtlasError::ChartMap {
+            chart: i,
+            message: e.to_string(),
+        }
+    })?;
+    let crowding = measured_crowding(grid, decomposition, i, &map, center);
+    let report = ChartReport::new(
+        &map,
+        piece.aspect,
+        piece.crowding_estimate(),
+        crowding,
+        space.clearance,
+        t0.elapsed().as_secs_f64(),
+    );
+    Ok(Chart {
+        piece: i,
+        center,
+        map,
+        report,
+    })
 }
 
 /// Samples of piece `i`'s cells at most this many.

@@ -50,6 +50,10 @@ pub struct KoebeParams {
     /// With `NodeCount::Auto`: how many times the node counts may be doubled after an
     /// a-posteriori resolution check fails.
     pub max_refinements: usize,
+    /// With `NodeCount::Auto`: the most nodes a boundary may get ([`MAX_NODES`] by default).
+    /// Charts of an atlas use less: a piece whose map would need more is cut in two, which
+    /// costs less than the O(n³) solves of one more doubling.
+    pub max_nodes: usize,
     /// With `NodeCount::Auto`: whether boundaries may get graded nodes (a reparametrisation
     /// t = τ(u) that crowds nodes at corners and near other boundaries) where that needs fewer
     /// nodes than equispaced ones (off by default, see [`Grading`]'s `Default`). Fixed counts
@@ -65,6 +69,7 @@ impl Default for KoebeParams {
             nodes: NodeCount::Auto,
             stagnation_sweeps: 3,
             max_refinements: 3,
+            max_nodes: MAX_NODES,
             grading: Grading::default(),
         }
     }
@@ -224,7 +229,12 @@ impl ComposedMap {
         let (mut counts, gradings, adaptive) = match &params.nodes {
             NodeCount::Auto => {
                 let plan = nodes::auto_plan_with(&originals, params.grading);
-                (plan.counts, plan.gradings, true)
+                let counts = plan
+                    .counts
+                    .iter()
+                    .map(|&n| n.min(params.max_nodes))
+                    .collect();
+                (counts, plan.gradings, true)
             }
             NodeCount::Fixed(n) => (vec![*n; m + 1], vec![None; m + 1], false),
             NodeCount::PerBoundary(v) => {
@@ -267,14 +277,16 @@ impl ComposedMap {
                 }
             };
             let unresolved: Vec<usize> = (0..=m)
-                .filter(|&b| map.report.resolution[b] > params.tolerance && counts[b] < MAX_NODES)
+                .filter(|&b| {
+                    map.report.resolution[b] > params.tolerance && counts[b] < params.max_nodes
+                })
                 .collect();
             let converged = map.report.converged();
             if probe && (!unresolved.is_empty() || !converged) {
                 // Refine the unresolved boundaries, or all of them if the iteration failed
                 // while every correspondence looked resolved.
                 let targets: Vec<usize> = if unresolved.is_empty() {
-                    (0..=m).filter(|&b| counts[b] < MAX_NODES).collect()
+                    (0..=m).filter(|&b| counts[b] < params.max_nodes).collect()
                 } else {
                     unresolved
                 };
@@ -283,7 +295,8 @@ impl ComposedMap {
                         counts[b] = nodes::refined_count(
                             &map.boundary_circle_coordinates(b),
                             params.tolerance,
-                        );
+                        )
+                        .min(params.max_nodes);
                     }
                     refinements += 1;
                     continue;

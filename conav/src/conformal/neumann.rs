@@ -21,7 +21,7 @@
 use std::f64::consts::PI;
 
 use faer::linalg::solvers::{PartialPivLu, Solve};
-use faer::{Col, Mat, MatRef};
+use faer::{Col, MatRef};
 use rayon::prelude::*;
 
 use super::spectral::Spectral;
@@ -123,24 +123,58 @@ pub fn solve_riemann_hilbert(
 
 /// A factorisation of I − N kept from an earlier solve on the same boundary.
 ///
+/// Factors are made in single precision and every solve is finished by iterative refinement
+/// with double-precision residuals (mixed-precision refinement: the answer is the double
+/// solution to rounding as long as cond(A)·ε₃₂ ≪ 1, and the factorisation costs about half).
+/// A matrix for which single-precision factors do not reach rounding is factored in double,
+/// and so is every later matrix of the same boundary.
+///
 /// In the Koebe iteration a boundary's matrix changes from one sweep to the next by about the
-/// change of the iteration, so after the first sweeps the previous LU factors are an excellent
-/// approximate inverse: iterative refinement with them (residuals with the new matrix) reaches
-/// the new solution to rounding in a few O(n²) steps instead of an O(n³) factorisation. When
-/// the refinement does not contract fast enough, the matrix is factored afresh.
+/// change of the iteration, so after the first sweeps the previous factors are an excellent
+/// approximate inverse: refinement with them (residuals with the new matrix) reaches the new
+/// solution to rounding in a few O(n²) steps instead of an O(n³) factorisation. When the
+/// refinement does not contract fast enough, the matrix is factored afresh.
 #[derive(Default)]
 pub struct LuCache {
-    lu: Option<PartialPivLu<f64>>,
+    lu: Option<Factors>,
+    /// Single-precision factors failed on this boundary: factor in double from now on.
+    double: bool,
     /// Fresh factorisations done.
     pub factorizations: usize,
     /// Solves answered by refinement with kept factors.
     pub reuses: usize,
 }
 
+/// LU factors of Aᵀ, in the precision they were made.
+enum Factors {
+    Single(PartialPivLu<f32>),
+    Double(PartialPivLu<f64>),
+}
+
+impl Factors {
+    /// An approximate solution of A d = r.
+    fn solve(&self, r: &Col<f64>) -> Col<f64> {
+        match self {
+            Factors::Double(lu) => lu.solve_transpose(r),
+            Factors::Single(lu) => {
+                // Scaled so that small residuals keep their digits in single precision.
+                let scale = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                if scale == 0.0 || !scale.is_finite() {
+                    return r.clone();
+                }
+                let r32 = Col::<f32>::from_fn(r.nrows(), |i| (r[i] / scale) as f32);
+                let d32 = lu.solve_transpose(&r32);
+                Col::<f64>::from_fn(r.nrows(), |i| d32[i] as f64 * scale)
+            }
+        }
+    }
+}
+
 impl std::fmt::Debug for LuCache {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("LuCache")
             .field("factored", &self.lu.is_some())
+            .field("double", &self.double)
             .field("factorizations", &self.factorizations)
             .field("reuses", &self.reuses)
             .finish()
@@ -155,48 +189,80 @@ const REFINE_CONTRACTION: f64 = 0.25;
 impl LuCache {
     /// Solves A x = b where `at` holds Aᵀ (column-major).
     fn solve(&mut self, at: MatRef<'_, f64>, b: &[f64]) -> Vec<f64> {
-        let n = b.len();
+        let system = System::new(at, b);
         if let Some(lu) = &self.lu
-            && let Some(x) = refine(lu, at, b)
+            && let Some(x) = system.refine(lu)
         {
             self.reuses += 1;
             return x;
         }
-        let lu = at.partial_piv_lu();
-        let mut sol = Mat::<f64>::from_fn(n, 1, |i, _| b[i]);
-        lu.solve_transpose_in_place(sol.as_mut());
-        self.lu = Some(lu);
         self.factorizations += 1;
-        (0..n).map(|i| sol[(i, 0)]).collect()
+        if !self.double {
+            let single = Factors::Single(at.map(|&v| v as f32).partial_piv_lu());
+            if let Some(x) = system.refine(&single) {
+                self.lu = Some(single);
+                return x;
+            }
+            self.double = true;
+        }
+        let double = Factors::Double(at.partial_piv_lu());
+        // Fresh double factors: refinement only confirms the direct solution, which stands
+        // when refinement cannot improve it (a matrix near singular).
+        let x = system
+            .refine(&double)
+            .unwrap_or_else(|| double.solve(&system.b).iter().copied().collect());
+        self.lu = Some(double);
+        x
     }
 }
 
-/// Iterative refinement of A x = b with approximate factors `lu` (of an earlier Aᵀ); `None`
-/// if it does not converge to rounding quickly.
-fn refine(lu: &PartialPivLu<f64>, at: MatRef<'_, f64>, b: &[f64]) -> Option<Vec<f64>> {
-    let n = b.len();
-    let b = Col::<f64>::from_fn(n, |i| b[i]);
-    let mut x = lu.solve_transpose(&b);
-    let scale = x
-        .iter()
-        .fold(0.0f64, |m, v| m.max(v.abs()))
-        .max(f64::MIN_POSITIVE);
-    let mut previous = f64::INFINITY;
-    for _ in 0..MAX_REFINEMENTS {
-        // r = b − A x with A = atᵀ (a dense matrix-vector product).
-        let r = &b - at.transpose() * &x;
-        let d = lu.solve_transpose(&r);
-        let size = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        x += &d;
-        if size <= 4.0 * f64::EPSILON * scale {
-            return Some(x.iter().copied().collect());
+/// A x = b with `at` = Aᵀ (column-major), and ‖A‖∞ for the refinement's stopping rule.
+struct System<'a> {
+    at: MatRef<'a, f64>,
+    b: Col<f64>,
+    norm: f64,
+}
+
+impl<'a> System<'a> {
+    fn new(at: MatRef<'a, f64>, b: &[f64]) -> Self {
+        // Row i of A is column i of Aᵀ.
+        let norm = (0..at.ncols())
+            .map(|i| at.col(i).iter().map(|v| v.abs()).sum::<f64>())
+            .fold(0.0, f64::max);
+        System {
+            at,
+            b: Col::<f64>::from_fn(b.len(), |i| b[i]),
+            norm,
         }
-        if size > REFINE_CONTRACTION * previous {
-            return None;
-        }
-        previous = size;
     }
-    None
+
+    /// Iterative refinement with approximate factors `lu` (of this or an earlier Aᵀ), until
+    /// x is backward stable — ‖b − A x‖∞ ≤ 16 ε ‖A‖∞ ‖x‖∞, as good as a direct solve — or
+    /// the corrections reach rounding; `None` if that does not happen quickly.
+    fn refine(&self, lu: &Factors) -> Option<Vec<f64>> {
+        let max_abs = |v: &Col<f64>| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let mut x = lu.solve(&self.b);
+        let scale = max_abs(&x).max(f64::MIN_POSITIVE);
+        let mut previous = f64::INFINITY;
+        for _ in 0..MAX_REFINEMENTS {
+            // r = b − A x with A = atᵀ (a dense matrix-vector product).
+            let r = &self.b - self.at.transpose() * &x;
+            if max_abs(&r) <= 16.0 * f64::EPSILON * self.norm * max_abs(&x) {
+                return Some(x.iter().copied().collect());
+            }
+            let d = lu.solve(&r);
+            let size = max_abs(&d);
+            x += &d;
+            if size <= 4.0 * f64::EPSILON * scale {
+                return Some(x.iter().copied().collect());
+            }
+            if size > REFINE_CONTRACTION * previous || !size.is_finite() {
+                return None;
+            }
+            previous = size;
+        }
+        None
+    }
 }
 
 /// Rows at which the constant c is evaluated.
@@ -274,6 +340,52 @@ mod tests {
                 )
             })
             .unzip()
+    }
+
+    /// Aᵀ (column-major) of A = H·diag(σ)·H with H = I − 2vvᵀ/vᵀv, whose condition number is
+    /// σ₀/σₙ₋₁, and the b of the solution x_i = 1 + i/n.
+    fn conditioned(sigma: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let n = sigma.len();
+        let v: Vec<f64> = (0..n).map(|i| 1.0 + (i as f64 * 0.7).sin()).collect();
+        let vv: f64 = v.iter().map(|x| x * x).sum();
+        let h = |i: usize, j: usize| f64::from(u8::from(i == j)) - 2.0 * v[i] * v[j] / vv;
+        let a = |i: usize, j: usize| (0..n).map(|k| h(i, k) * sigma[k] * h(k, j)).sum::<f64>();
+        let at: Vec<f64> = (0..n * n).map(|k| a(k / n, k % n)).collect();
+        let x: Vec<f64> = (0..n).map(|i| 1.0 + i as f64 / n as f64).collect();
+        let b = (0..n)
+            .map(|i| (0..n).map(|j| a(i, j) * x[j]).sum())
+            .collect();
+        (at, b, x)
+    }
+
+    #[test]
+    fn single_precision_factors_give_double_solutions_and_give_way_when_too_coarse() {
+        let n = 40;
+        let worst = |got: &[f64], x: &[f64]| {
+            got.iter()
+                .zip(x)
+                .map(|(g, x)| (g - x).abs())
+                .fold(0.0, f64::max)
+        };
+        // cond 10: single-precision factors, refined to double rounding.
+        let sigma: Vec<f64> = (0..n).map(|k| 10f64.powf(-(k as f64) / n as f64)).collect();
+        let (at, b, x) = conditioned(&sigma);
+        let mut cache = LuCache::default();
+        let got = cache.solve(MatRef::from_column_major_slice(&at, n, n), &b);
+        assert!(matches!(cache.lu, Some(Factors::Single(_))) && !cache.double);
+        let err = worst(&got, &x);
+        assert!(err < 1e-14, "single factors refined: error {err:e}");
+        // cond 1e10: single precision cannot reach rounding, double can (to cond·ε).
+        let sigma: Vec<f64> = (0..n)
+            .map(|k| 10f64.powf(-10.0 * k as f64 / (n - 1) as f64))
+            .collect();
+        let (at, b, x) = conditioned(&sigma);
+        let mut cache = LuCache::default();
+        let got = cache.solve(MatRef::from_column_major_slice(&at, n, n), &b);
+        assert!(matches!(cache.lu, Some(Factors::Double(_))) && cache.double);
+        assert_eq!(cache.factorizations, 1);
+        let err = worst(&got, &x);
+        assert!(err < 1e-4, "double factors: error {err:e}");
     }
 
     #[test]

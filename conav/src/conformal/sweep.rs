@@ -9,7 +9,7 @@ use super::koebe::{
     ComposedMap, Domain, KoebeError, KoebeParams, KoebeReport, Progress, Termination,
 };
 use super::neumann::LuCache;
-use super::nodes::{self, MAX_NODES};
+use super::nodes;
 use super::simply::SimpleMap;
 use super::spectral::Spectral;
 use crate::C64;
@@ -172,8 +172,8 @@ pub(super) fn iterate(
                 .map(|(z, &n)| {
                     let disk = fit_circle(z).0;
                     let u: Vec<C64> = z.iter().map(|w| (w - disk.center) / disk.radius).collect();
-                    if nodes::spectral_tail(&u) > params.tolerance && n < MAX_NODES {
-                        nodes::refined_count(&u, params.tolerance)
+                    if nodes::spectral_tail(&u) > params.tolerance && n < params.max_nodes {
+                        nodes::refined_count(&u, params.tolerance).min(params.max_nodes)
                     } else {
                         n
                     }
