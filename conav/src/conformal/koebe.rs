@@ -277,18 +277,18 @@ impl ComposedMap {
                 }
             };
             let unresolved: Vec<usize> = (0..=m)
-                .filter(|&b| {
-                    map.report.resolution[b] > params.tolerance && counts[b] < params.max_nodes
-                })
+                .filter(|&b| map.report.resolution[b] > params.tolerance)
                 .collect();
             let converged = map.report.converged();
             if probe && (!unresolved.is_empty() || !converged) {
-                // Refine the unresolved boundaries, or all of them if the iteration failed
-                // while every correspondence looked resolved.
+                // Refine the unresolved boundaries below the cap, or all of them if the
+                // iteration failed while every correspondence looked resolved (not when one
+                // is unresolved at the cap: more nodes elsewhere do not resolve it).
+                let refinable = |b: &usize| counts[*b] < params.max_nodes;
                 let targets: Vec<usize> = if unresolved.is_empty() {
-                    (0..=m).filter(|&b| counts[b] < params.max_nodes).collect()
+                    (0..=m).filter(refinable).collect()
                 } else {
-                    unresolved
+                    unresolved.into_iter().filter(refinable).collect()
                 };
                 if !targets.is_empty() {
                     for b in targets {
