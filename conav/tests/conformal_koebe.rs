@@ -4,11 +4,12 @@
 mod support;
 
 use conav::C64;
-use conav::conformal::{ComposedMap, Domain, KoebeParams, NodeCount, Termination};
+use conav::conformal::{ComposedMap, Domain, KoebeError, KoebeParams, NodeCount, Termination};
 use conav::geometry::Curve;
 use support::{CircleDomain, ImageCircle, Rng, Univalent};
 
-fn build(dom: &CircleDomain, params: &KoebeParams) -> ComposedMap {
+/// The iteration on `dom`'s image domain, centred at 0.
+fn try_build(dom: &CircleDomain, params: &KoebeParams) -> Result<ComposedMap, KoebeError> {
     let outer = dom.outer();
     let obstacles = dom.obstacles();
     let refs: Vec<&dyn Curve> = obstacles.iter().map(|c| c as &dyn Curve).collect();
@@ -18,7 +19,11 @@ fn build(dom: &CircleDomain, params: &KoebeParams) -> ComposedMap {
         obstacle_points: dom.holes.iter().map(|&(c, _)| dom.phi.f(c)).collect(),
         center: C64::new(0.0, 0.0),
     };
-    ComposedMap::compute(&domain, params, &mut |_| {}).expect("map converges")
+    ComposedMap::compute(&domain, params, &mut |_| {})
+}
+
+fn build(dom: &CircleDomain, params: &KoebeParams) -> ComposedMap {
+    try_build(dom, params).expect("map converges")
 }
 
 /// Checks circles, T and T′ against the exact inverse at random points and near every boundary.
@@ -204,28 +209,19 @@ fn too_few_nodes_is_reported_not_returned() {
         phi: Univalent::Koebe(C64::new(0.35, 0.0)),
         holes: holes(3),
     };
-    let outer = dom.outer();
-    let obstacles = dom.obstacles();
-    let refs: Vec<&dyn Curve> = obstacles.iter().map(|c| c as &dyn Curve).collect();
-    let domain = Domain {
-        outer: &outer,
-        obstacles: refs,
-        obstacle_points: dom.holes.iter().map(|&(c, _)| dom.phi.f(c)).collect(),
-        center: C64::new(0.0, 0.0),
-    };
     let params = KoebeParams {
         nodes: NodeCount::Fixed(16),
         ..KoebeParams::default()
     };
-    match ComposedMap::compute(&domain, &params, &mut |_| {}) {
-        Err(conav::conformal::KoebeError::NoConvergence { report, .. }) => {
+    match try_build(&dom, &params) {
+        Err(KoebeError::NoConvergence { report, .. }) => {
             assert_ne!(report.termination, Termination::Converged);
             assert!(
                 report.best_change().is_finite(),
                 "best change {}",
                 report.best_change()
             );
-            let msg = conav::conformal::KoebeError::NoConvergence {
+            let msg = KoebeError::NoConvergence {
                 report,
                 tolerance: 1e-13,
             }
@@ -257,22 +253,13 @@ fn automatic_node_counts_keep_to_max_nodes() {
         .max()
         .expect("boundaries");
     assert!(needed > 64, "the domain needs {needed} nodes");
-    let outer = dom.outer();
-    let obstacles = dom.obstacles();
-    let refs: Vec<&dyn Curve> = obstacles.iter().map(|c| c as &dyn Curve).collect();
-    let domain = Domain {
-        outer: &outer,
-        obstacles: refs,
-        obstacle_points: dom.holes.iter().map(|&(c, _)| dom.phi.f(c)).collect(),
-        center: C64::new(0.0, 0.0),
-    };
     let capped = KoebeParams {
         max_nodes: 64,
         ..KoebeParams::default()
     };
-    let report = match ComposedMap::compute(&domain, &capped, &mut |_| {}) {
+    let report = match try_build(&dom, &capped) {
         Ok(map) => map.report().clone(),
-        Err(conav::conformal::KoebeError::NoConvergence { report, .. }) => *report,
+        Err(KoebeError::NoConvergence { report, .. }) => *report,
         Err(e) => panic!("unexpected error {e}"),
     };
     assert!(
