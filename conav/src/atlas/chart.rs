@@ -113,7 +113,7 @@ pub struct ChartParams {
 
 /// Default [`ChartParams::max_nodes`]. Why: every chart that converged on the real maps had at
 /// most 2048 nodes per boundary; a chart refined to 4096 (nav2 warehouse piece 11: 36 s,
-/// 810 MB peak) stagnated there too, and its two halves built in 3 s.
+/// 810 MB peak) stagnated there too, and its two halves built in 2.2 s and 3.4 s.
 pub const DEFAULT_CHART_MAX_NODES: usize = 2048;
 
 impl Default for ChartParams {
