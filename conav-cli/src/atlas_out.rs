@@ -8,10 +8,11 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use anyhow::{Context, Result};
+use conav::atlas::saved::is_atlas_text;
 use conav::atlas::{Atlas, AtlasRun, AtlasSample, atlas_figure};
 use conav::conformal::{ConformalMap, NodeCount};
 use conav::figures::{NavigationFigureParams, sphere_world_figure};
-use conav::mission::atlas::{AtlasPlan, build_atlas, plan_atlas};
+use conav::mission::atlas::{AtlasPlan, atlas_source, build_atlas, plan_atlas};
 use conav::mission::{AtlasMission, ChartedRun, Verdict};
 use conav::scene::Scene;
 use conav::transform::{EvalError, MapValue, Transformation};
@@ -36,6 +37,24 @@ pub fn obtain_world(
     saved: Option<&Path>,
     nodes: Option<usize>,
 ) -> Result<World> {
+    // A saved atlas is loaded for the scene's grid without deciding first whether the scene
+    // needs an atlas (that decision is the decomposition, which a version-4 file carries).
+    if let Some(file) = saved
+        && let Some(source) = atlas_source(scene)
+    {
+        let text = std::fs::read_to_string(file)
+            .with_context(|| format!("reading the saved map {}", file.display()))?;
+        if is_atlas_text(&text) {
+            let atlas = source.load_text(&text).with_context(|| {
+                format!(
+                    "loading the atlas {} for {}",
+                    file.display(),
+                    path.display()
+                )
+            })?;
+            return Ok(World::Atlas(Box::new(atlas)));
+        }
+    }
     let Some(plan) = plan_atlas(scene) else {
         return crate::map_cmd::obtain_map(scene, path, saved, nodes)
             .map(|m| World::Map(Box::new(m)));

@@ -14,7 +14,7 @@ use conav::C64;
 use conav::atlas::Atlas as LibAtlas;
 use conav::atlas::Route;
 use conav::mission::AtlasMission;
-use conav::mission::atlas::{build_atlas, plan_atlas};
+use conav::mission::atlas::{atlas_source, build_atlas, plan_atlas};
 use conav::transform::Transformation;
 use numpy::PyArray1;
 use pyo3::exceptions::{PyIndexError, PyValueError};
@@ -69,9 +69,9 @@ impl Atlas {
     #[staticmethod]
     fn load(py: Python<'_>, path: std::path::PathBuf, scene: Py<Scene>) -> PyResult<Atlas> {
         let lib = scene.get().inner.clone();
-        let plan = plan_atlas(&lib).ok_or_else(no_plan)?;
+        let source = atlas_source(&lib).ok_or_else(no_plan)?;
         let atlas = py
-            .detach(|| plan.load(&path))
+            .detach(|| source.load(&path))
             .map_err(|e| raise::<MapError>(&e))?;
         Ok(Atlas {
             inner: Arc::new(atlas),

@@ -2,7 +2,7 @@
 //! exact clearance): `charts_at`, `deepest_chart` and `chart_holds` must give exactly the
 //! brute-force answer on random points of the three-rooms sample and of a real map (the LSE
 //! arena), on points a hair's breadth either side of every chart's boundary, on cell edges and
-//! corners, off the grid and at NaN. A saved atlas carries its index (version 3): the index
+//! corners, off the grid and at NaN. A saved atlas carries its index (version ≥ 3): the index
 //! read at load equals the one built at build, as does the one a version-2 file (no index)
 //! builds again, and an index that does not fit the atlas is refused by name.
 
@@ -274,6 +274,23 @@ fn reload(edit: impl FnOnce(&mut serde_json::Value)) -> Result<Atlas, String> {
     .map_err(|e| e.to_string())
 }
 
+/// The decomposition stamp versions 2 and 3 saved: pieces, doors and an FNV-1a hash of every
+/// label (as a little-endian u64, u64::MAX for no piece).
+fn stamp(d: &conav::atlas::Decomposition) -> serde_json::Value {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for label in &d.labels {
+        for byte in label.map_or(u64::MAX, u64::from).to_le_bytes() {
+            hash ^= u64::from(byte);
+            hash = hash.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    serde_json::json!({
+        "pieces": d.pieces.len(),
+        "doors": d.doors.len(),
+        "labels": format!("fnv1a64:{hash:016x}"),
+    })
+}
+
 /// A version-2 file has no index: the load builds it, identical to the build's.
 #[test]
 fn version_2_atlas_builds_the_same_index() {
@@ -281,6 +298,7 @@ fn version_2_atlas_builds_the_same_index() {
     let loaded = reload(|v| {
         v.as_object_mut().expect("object").remove("index");
         v["version"] = serde_json::json!(2);
+        v["decomposition"] = stamp(&atlas.decomposition);
     })
     .expect("a version-2 atlas loads");
     assert!(loaded.index.evaluations > 0, "the index was not built");
@@ -290,12 +308,12 @@ fn version_2_atlas_builds_the_same_index() {
         loaded.index.lists(),
         atlas.index.lists()
     );
-    // Version 3 needs its index; version 2 has none.
+    // Versions 3 and 4 need their index; version 2 has none.
     let err = reload(|v| {
         v.as_object_mut().expect("object").remove("index");
     })
-    .expect_err("version 3 without an index");
-    assert!(err.contains("version 3 without an \"index\""), "{err}");
+    .expect_err("version 4 without an index");
+    assert!(err.contains("version 4 without an \"index\""), "{err}");
     let err = reload(|v| v["version"] = serde_json::json!(2)).expect_err("version 2, index");
     assert!(err.contains("version 2 with an \"index\""), "{err}");
 }

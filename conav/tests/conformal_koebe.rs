@@ -249,7 +249,13 @@ fn automatic_node_counts_keep_to_max_nodes() {
         holes: holes(3),
     };
     let free = build(&dom, &KoebeParams::default());
-    let needed = free.report().nodes.iter().copied().max().expect("boundaries");
+    let needed = free
+        .report()
+        .nodes
+        .iter()
+        .copied()
+        .max()
+        .expect("boundaries");
     assert!(needed > 64, "the domain needs {needed} nodes");
     let outer = dom.outer();
     let obstacles = dom.obstacles();

@@ -13,6 +13,8 @@
 //! * [`run`] — a kinematic robot driven through the route, with its hand-overs.
 //! * [`figure`] — the atlas drawn: walls, chart outlines, doors, runs with balls and switches.
 //! * [`saved`] — saved atlases: every chart's region and map in one versioned JSON file.
+//! * `saved_decomposition` — the decomposition in a saved atlas: labels run-length encoded,
+//!   pieces, doors.
 //! * `saved_index` — the chart index in a saved atlas: candidate lists, cells run-length encoded.
 //! * [`samples`] — synthetic buildings: a two-room dumbbell, a corridor with three rooms.
 //! * [`error`] — [`AtlasError`].
@@ -61,6 +63,7 @@ pub mod route;
 pub mod run;
 pub mod samples;
 pub mod saved;
+mod saved_decomposition;
 mod saved_index;
 
 pub use build::{Atlas, AtlasParams, Decomposed};

@@ -3,42 +3,53 @@
 //!
 //! ```text
 //! {
-//!   "format": "conav-atlas", "version": 3, "generator": "conav 0.1.0",
+//!   "format": "conav-atlas", "version": 4, "generator": "conav 0.1.0",
 //!   "grid": { "width", "height", "resolution", "origin", "cells": "fnv1a64:…" },
 //!   "robot_radius": 0.2,
 //!   "splits": [3, …],                       (pieces cut because their charts failed, in order)
-//!   "decomposition": { "pieces", "doors", "labels": "fnv1a64:…" },
+//!   "decomposition": { "labels": [label, count, …], "pieces": [ { "peak", "peak_clearance",
+//!                      "cells", "aspect", "crowding_cost" }, … ], "doors": [ { "a", "b",
+//!                      "midpoint", "clearance" }, … ], "single_chart_crowding",
+//!                      "single_chart_boundary" }
+//!                                           (after the cuts, version 4: see saved_decomposition;
+//!                                            versions 2 and 3: a stamp { "pieces", "doors",
+//!                                            "labels": "fnv1a64:…" })
 //!   "charts": [ { "piece", "center", "aspect", "crowding_estimate", "crowding", "clearance",
 //!                 "build_seconds", "outer": [[re, im], …], "holes": [[[re, im], …], …],
 //!                 "map": "<the chart's saved map, conformal::saved's format, as text>" }, … ],
 //!   "failed": [ { "piece", "stage": "workspace" | "map", "message" }, … ],
 //!   "index": { "lists": [[], [[0, "whole"]], …], "cells": [list, count, …] }
-//!                                           (the chart index, version 3: see saved_index)
+//!                                           (the chart index, version ≥ 3: see saved_index)
 //! }
 //! ```
 //!
 //! A chart's region is stored as the Fourier coefficients c_{−K..=K} of its smooth
 //! boundaries, so the loaded region is the same geometry bit for bit and each chart map's own
 //! fingerprint check holds. Loading checks the grid (size, resolution, origin and a hash of
-//! every cell) and the robot radius against the scene's, takes the grid's decomposition (a
-//! fast, deterministic step that the scene's atlas plan has already made: the routes need the
-//! pieces and doors), replays the build's cuts, checks the result against the saved
-//! decomposition stamp (another conav may decompose differently), loads every chart's map and
-//! reads the chart index, checked against the charts and the grid (`saved_index`). Versions 1
-//! (no cuts, no stamp, no index) and 2 (no index) are read too, their index built again (3 s
-//! on a warehouse map of 1.7 million cells). NaN numbers (a cut piece's crowding estimate) are
-//! written as null.
+//! every cell, after speck removal) and the robot radius against the scene's — a changed map or
+//! radius is refused, naming what differs — then reads the decomposition the charts were built
+//! on (checked against the grid: `saved_decomposition`), computes the grid's distance
+//! transform (a fraction of a second: the routes and the runs' clearance from the blocked
+//! cells need it), loads every chart's map and reads the chart index, checked against the
+//! charts and the grid (`saved_index`). Versions 1–3 are read too, by decomposing the grid
+//! again, replaying the build's cuts and checking the result against the saved decomposition
+//! stamp (versions 2 and 3; another conav may decompose differently); versions 1 (no cuts, no
+//! stamp, no index) and 2 (no index) build their index again (3 s on a warehouse map of 1.7
+//! million cells). A caller that has decomposed the grid already hands its decomposition over
+//! ([`Atlas::from_json_decomposed`]), and it is checked against the saved one in every
+//! version. NaN numbers (a cut piece's crowding estimate) are written as null.
 
 use super::build::{Atlas, AtlasParams, Decomposed};
 use super::chart::{Chart, ChartReport};
 use super::decompose::Decomposition;
 use super::error::AtlasError;
 use super::index::ChartIndex;
+use super::saved_decomposition::SavedDecomposition;
 use super::saved_index::SavedIndex;
 use crate::C64;
 use crate::conformal::ConformalMap;
 use crate::geometry::{Region, Shape, SmoothCurve};
-use crate::occupancy::{CellIndex, OccupancyGrid};
+use crate::occupancy::{CellIndex, DistanceField, OccupancyGrid, remove_specks};
 use crate::transform::BoundaryRole;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -46,9 +57,10 @@ use std::path::{Path, PathBuf};
 /// The `format` of a saved atlas.
 pub const ATLAS_FORMAT: &str = "conav-atlas";
 /// The version written and read.
-pub const ATLAS_VERSION: u64 = 3;
-/// Versions read: 1 (no `splits`, no `decomposition` stamp, no `index`), 2 (no `index`) and 3.
-const READ_VERSIONS: [u64; 3] = [1, 2, 3];
+pub const ATLAS_VERSION: u64 = 4;
+/// Versions read: 1 (no `splits`, no `decomposition` stamp, no `index`), 2 (no `index`), 3
+/// (the decomposition as a stamp) and 4.
+const READ_VERSIONS: [u64; 4] = [1, 2, 3, 4];
 
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -61,9 +73,10 @@ struct AtlasFile {
     /// Pieces cut in two during the build, in order (version 2).
     #[serde(default)]
     splits: Vec<usize>,
-    /// The decomposition the charts belong to (version 2).
+    /// The decomposition the charts belong to: its stamp (versions 2 and 3), itself
+    /// (version 4, `saved_decomposition`); read according to the version.
     #[serde(default)]
-    decomposition: Option<DecompositionStamp>,
+    decomposition: Option<serde_json::Value>,
     build_seconds: f64,
     charts: Vec<ChartFile>,
     failed: Vec<FailedFile>,
@@ -72,7 +85,7 @@ struct AtlasFile {
     index: Option<SavedIndex>,
 }
 
-#[derive(Serialize, Deserialize, PartialEq)]
+#[derive(Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 struct DecompositionStamp {
     pieces: usize,
@@ -144,6 +157,8 @@ pub enum SavedAtlasError {
     OtherDecomposition { saved: String, here: String },
     #[error("the saved chart index does not fit the atlas: {0}; save the atlas again")]
     Index(String),
+    #[error("the saved decomposition does not fit the map: {0}; save the atlas again")]
+    Decomposition(String),
 }
 
 impl Atlas {
@@ -206,7 +221,10 @@ impl Atlas {
             grid: stamp(&self.grid),
             robot_radius: self.decomposition.robot_radius,
             splits: self.splits.clone(),
-            decomposition: Some(decomposition_stamp(&self.decomposition)),
+            decomposition: Some(
+                serde_json::to_value(SavedDecomposition::of(&self.decomposition))
+                    .expect("the decomposition is plain data"),
+            ),
             build_seconds: self.build_seconds,
             charts,
             failed,
@@ -235,193 +253,303 @@ impl Atlas {
     }
 
     /// Reads an atlas saved for `grid` (as read, before speck removal) and `robot_radius`,
-    /// decomposed with `params` as when it was built.
+    /// with `params` as when it was built ([`Atlas::from_json`]).
     pub fn load(
         path: impl AsRef<Path>,
         grid: &OccupancyGrid,
         robot_radius: f64,
         params: &AtlasParams,
     ) -> Result<Atlas, SavedAtlasError> {
-        let decomposed =
-            Decomposed::new(grid, robot_radius, params).map_err(SavedAtlasError::Decompose)?;
-        Atlas::load_decomposed(path, decomposed)
+        Atlas::from_json(&read(path.as_ref())?, grid, robot_radius, params)
     }
 
-    /// Reads an atlas saved for the map `decomposed` was made from (see [`Atlas::load`]).
+    /// Reads an atlas saved for the map `decomposed` was made from (see
+    /// [`Atlas::from_json_decomposed`]).
     pub fn load_decomposed(
         path: impl AsRef<Path>,
         decomposed: Decomposed,
     ) -> Result<Atlas, SavedAtlasError> {
-        let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| SavedAtlasError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Atlas::from_json_decomposed(&text, decomposed)
+        Atlas::from_json_decomposed(&read(path.as_ref())?, decomposed)
     }
 
-    /// An atlas from saved-atlas text (see [`Atlas::load`]).
+    /// An atlas from saved-atlas text for `grid` (as read, before speck removal) and
+    /// `robot_radius`, with `params` as when it was built. A version-4 file carries its
+    /// decomposition: the grid's specks are removed and its distance transform computed (the
+    /// routes and the runs' clearance from the blocked cells need it), and the decomposition
+    /// is read, not computed. Older versions decompose the grid again
+    /// ([`Atlas::from_json_decomposed`]).
     pub fn from_json(
         text: &str,
         grid: &OccupancyGrid,
         robot_radius: f64,
         params: &AtlasParams,
     ) -> Result<Atlas, SavedAtlasError> {
-        let decomposed =
-            Decomposed::new(grid, robot_radius, params).map_err(SavedAtlasError::Decompose)?;
-        Atlas::from_json_decomposed(text, decomposed)
+        let mut file = parse(text)?;
+        if file.version < 4 {
+            let decomposed =
+                Decomposed::new(grid, robot_radius, params).map_err(SavedAtlasError::Decompose)?;
+            return from_file_decomposed(file, decomposed);
+        }
+        let mut cleaned = grid.clone();
+        remove_specks(&mut cleaned, params.charts.grid.free_space.min_speck_cells);
+        check_map(&file, &cleaned, robot_radius)?;
+        let decomposition = saved_decomposition(&mut file)?
+            .into_decomposition(&cleaned, robot_radius)
+            .map_err(SavedAtlasError::Decomposition)?;
+        if let Some(&piece) = file
+            .splits
+            .iter()
+            .find(|&&p| p >= decomposition.pieces.len())
+        {
+            return Err(splits_error(piece));
+        }
+        let field = DistanceField::compute(&cleaned);
+        let splits = std::mem::take(&mut file.splits);
+        assemble(file, cleaned, field, decomposition, splits)
     }
 
-    /// An atlas from saved-atlas text for the map `decomposed` was made from.
+    /// An atlas from saved-atlas text for the map `decomposed` was made from (with the
+    /// parameters of the build): the saved cuts replayed on `decomposed`'s decomposition,
+    /// which must then be the saved one (versions 2–4: its pieces, doors and a hash of its
+    /// labels; another conav may decompose differently).
     pub fn from_json_decomposed(
         text: &str,
         decomposed: Decomposed,
     ) -> Result<Atlas, SavedAtlasError> {
-        let value: serde_json::Value = serde_json::from_str(text)
-            .map_err(|e| SavedAtlasError::Format(format!("JSON: {e}")))?;
-        match value.get("format").and_then(|f| f.as_str()) {
-            Some(ATLAS_FORMAT) => {}
-            Some(other) => {
-                return Err(SavedAtlasError::Format(format!(
-                    "\"format\": {other:?}, expected {ATLAS_FORMAT:?} (a map of one chart is loaded for a scene with workspace.atlas = \"off\")"
-                )));
-            }
-            None => {
-                return Err(SavedAtlasError::Format(format!(
-                    "no \"format\" field, expected {ATLAS_FORMAT:?}"
-                )));
-            }
-        }
-        let file: AtlasFile =
-            serde_json::from_value(value).map_err(|e| SavedAtlasError::Format(e.to_string()))?;
-        if !READ_VERSIONS.contains(&file.version) {
-            return Err(SavedAtlasError::Format(format!(
-                "version {}, this conav reads versions {READ_VERSIONS:?}",
-                file.version
-            )));
-        }
-        if file.index.is_some() != (file.version >= 3) {
-            return Err(SavedAtlasError::Format(format!(
-                "version {} {} an \"index\"",
-                file.version,
-                if file.version >= 3 { "without" } else { "with" }
-            )));
-        }
-        let mut decomposed = decomposed;
-        let here = stamp(&decomposed.grid);
-        if file.grid != here {
-            return Err(SavedAtlasError::OtherGrid {
-                saved: describe(&file.grid),
-                here: describe(&here),
-            });
-        }
-        let robot_radius = decomposed.decomposition.robot_radius;
-        if file.robot_radius != robot_radius {
-            return Err(SavedAtlasError::OtherRadius {
-                saved: file.robot_radius,
-                here: robot_radius,
-            });
-        }
-        decomposed.replay(&file.splits).map_err(|piece| {
-            SavedAtlasError::Format(format!(
-                "\"splits\" names piece {piece}, which is not there"
-            ))
-        })?;
-        let Decomposed {
-            grid: cleaned,
-            field,
-            decomposition,
-            splits,
-            ..
-        } = decomposed;
-        if let Some(saved) = &file.decomposition {
-            let here = decomposition_stamp(&decomposition);
-            if *saved != here {
-                return Err(SavedAtlasError::OtherDecomposition {
-                    saved: describe_decomposition(saved),
-                    here: describe_decomposition(&here),
-                });
-            }
-        }
-        let charts = file
-            .charts
-            .iter()
-            .enumerate()
-            .map(|(i, c)| {
-                let fail = |message: String| SavedAtlasError::Chart { chart: i, message };
-                if c.piece >= decomposition.pieces.len() {
-                    return Err(fail(format!(
-                        "piece {} of {} pieces: the decomposition changed",
-                        c.piece,
-                        decomposition.pieces.len()
-                    )));
-                }
-                let curve = |coefficients: &[[f64; 2]]| {
-                    let c: Vec<C64> = coefficients
-                        .iter()
-                        .map(|&[re, im]| C64::new(re, im))
-                        .collect();
-                    if c.len().is_multiple_of(2) {
-                        return Err(fail("a boundary has an even number of coefficients".into()));
-                    }
-                    SmoothCurve::from_coefficients("chart contour", c)
-                        .map(Shape::from)
-                        .map_err(|e| fail(e.to_string()))
-                };
-                let region = Region::new(
-                    curve(&c.outer)?,
-                    c.holes.iter().map(|h| curve(h)).collect::<Result<_, _>>()?,
-                )
-                .map_err(|e| fail(e.to_string()))?;
-                let map =
-                    ConformalMap::from_json(&c.map, &region).map_err(|e| fail(e.to_string()))?;
-                let report = ChartReport::new(
-                    &map,
-                    c.aspect,
-                    c.crowding_estimate,
-                    c.crowding,
-                    c.clearance,
-                    c.build_seconds,
-                );
-                Ok(Chart {
-                    piece: c.piece,
-                    center: C64::new(c.center[0], c.center[1]),
-                    map,
-                    report,
-                })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let failed = file
-            .failed
-            .into_iter()
-            .map(|f| match f.stage.as_str() {
-                "workspace" => AtlasError::ChartWorkspace {
-                    chart: f.piece,
-                    message: f.message,
-                },
-                _ => AtlasError::ChartMap {
-                    chart: f.piece,
-                    message: f.message,
-                },
-            })
-            .collect();
-        let index = match file.index {
-            Some(saved) => saved
-                .into_index(&cleaned, &charts)
-                .map_err(SavedAtlasError::Index)?,
-            None => ChartIndex::build(&cleaned, &charts),
-        };
-        Ok(Atlas {
-            grid: cleaned,
-            field,
-            decomposition,
-            splits,
-            charts,
-            failed,
-            index,
-            build_seconds: file.build_seconds,
-        })
+        from_file_decomposed(parse(text)?, decomposed)
     }
+}
+
+/// Whether `text` is a saved atlas (its `format`; the rest is checked at load), rather than a
+/// saved map of one chart.
+pub fn is_atlas_text(text: &str) -> bool {
+    #[derive(Deserialize)]
+    struct Format {
+        format: Option<String>,
+    }
+    serde_json::from_str::<Format>(text).is_ok_and(|f| f.format.as_deref() == Some(ATLAS_FORMAT))
+}
+
+/// The text of the file at `path`.
+fn read(path: &Path) -> Result<String, SavedAtlasError> {
+    std::fs::read_to_string(path).map_err(|source| SavedAtlasError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// The saved-atlas file in `text`, its format and version checked.
+fn parse(text: &str) -> Result<AtlasFile, SavedAtlasError> {
+    // The format first, so a saved map of one chart is named as such.
+    #[derive(Deserialize)]
+    struct Format {
+        format: Option<String>,
+    }
+    let format: Format =
+        serde_json::from_str(text).map_err(|e| SavedAtlasError::Format(format!("JSON: {e}")))?;
+    match format.format.as_deref() {
+        Some(ATLAS_FORMAT) => {}
+        Some(other) => {
+            return Err(SavedAtlasError::Format(format!(
+                "\"format\": {other:?}, expected {ATLAS_FORMAT:?} (a map of one chart is loaded for a scene with workspace.atlas = \"off\")"
+            )));
+        }
+        None => {
+            return Err(SavedAtlasError::Format(format!(
+                "no \"format\" field, expected {ATLAS_FORMAT:?}"
+            )));
+        }
+    }
+    let file: AtlasFile =
+        serde_json::from_str(text).map_err(|e| SavedAtlasError::Format(e.to_string()))?;
+    if !READ_VERSIONS.contains(&file.version) {
+        return Err(SavedAtlasError::Format(format!(
+            "version {}, this conav reads versions {READ_VERSIONS:?}",
+            file.version
+        )));
+    }
+    let without_or_with = |needed: bool| if needed { "without" } else { "with" };
+    if file.index.is_some() != (file.version >= 3) {
+        return Err(SavedAtlasError::Format(format!(
+            "version {} {} an \"index\"",
+            file.version,
+            without_or_with(file.version >= 3)
+        )));
+    }
+    if file.decomposition.is_some() != (file.version >= 2) {
+        return Err(SavedAtlasError::Format(format!(
+            "version {} {} a \"decomposition\"",
+            file.version,
+            without_or_with(file.version >= 2)
+        )));
+    }
+    Ok(file)
+}
+
+/// Whether `file` was saved for the map `cleaned` (after speck removal) and `robot_radius`.
+fn check_map(
+    file: &AtlasFile,
+    cleaned: &OccupancyGrid,
+    robot_radius: f64,
+) -> Result<(), SavedAtlasError> {
+    let here = stamp(cleaned);
+    if file.grid != here {
+        return Err(SavedAtlasError::OtherGrid {
+            saved: describe(&file.grid),
+            here: describe(&here),
+        });
+    }
+    if file.robot_radius != robot_radius {
+        return Err(SavedAtlasError::OtherRadius {
+            saved: file.robot_radius,
+            here: robot_radius,
+        });
+    }
+    Ok(())
+}
+
+/// The decomposition of a version-4 file (taken out of it).
+fn saved_decomposition(file: &mut AtlasFile) -> Result<SavedDecomposition, SavedAtlasError> {
+    let value = file.decomposition.take().unwrap_or_default();
+    serde_json::from_value(value)
+        .map_err(|e| SavedAtlasError::Decomposition(format!("\"decomposition\": {e}")))
+}
+
+fn splits_error(piece: usize) -> SavedAtlasError {
+    SavedAtlasError::Format(format!(
+        "\"splits\" names piece {piece}, which is not there"
+    ))
+}
+
+/// The atlas of `file` on `decomposed`, the saved cuts replayed and the decomposition checked
+/// against the saved one.
+fn from_file_decomposed(
+    mut file: AtlasFile,
+    mut decomposed: Decomposed,
+) -> Result<Atlas, SavedAtlasError> {
+    let robot_radius = decomposed.decomposition.robot_radius;
+    check_map(&file, &decomposed.grid, robot_radius)?;
+    decomposed.replay(&file.splits).map_err(splits_error)?;
+    let saved = match file.version {
+        1 => None,
+        2 | 3 => {
+            let value = file.decomposition.take().unwrap_or_default();
+            Some(
+                serde_json::from_value::<DecompositionStamp>(value)
+                    .map_err(|e| SavedAtlasError::Format(format!("\"decomposition\": {e}")))?,
+            )
+        }
+        _ => Some(decomposition_stamp(
+            &saved_decomposition(&mut file)?
+                .into_decomposition(&decomposed.grid, robot_radius)
+                .map_err(SavedAtlasError::Decomposition)?,
+        )),
+    };
+    let here = decomposition_stamp(&decomposed.decomposition);
+    if let Some(saved) = saved
+        && saved != here
+    {
+        return Err(SavedAtlasError::OtherDecomposition {
+            saved: describe_decomposition(&saved),
+            here: describe_decomposition(&here),
+        });
+    }
+    let Decomposed {
+        grid: cleaned,
+        field,
+        decomposition,
+        splits,
+        ..
+    } = decomposed;
+    assemble(file, cleaned, field, decomposition, splits)
+}
+
+/// The atlas of `file`'s charts, failures and index on the map `cleaned` (checked), its
+/// distance transform `field` and `decomposition` (after the cuts `splits`).
+fn assemble(
+    file: AtlasFile,
+    cleaned: OccupancyGrid,
+    field: DistanceField,
+    decomposition: Decomposition,
+    splits: Vec<usize>,
+) -> Result<Atlas, SavedAtlasError> {
+    let charts = file
+        .charts
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let fail = |message: String| SavedAtlasError::Chart { chart: i, message };
+            if c.piece >= decomposition.pieces.len() {
+                return Err(fail(format!(
+                    "piece {} of {} pieces: the decomposition changed",
+                    c.piece,
+                    decomposition.pieces.len()
+                )));
+            }
+            let curve = |coefficients: &[[f64; 2]]| {
+                let c: Vec<C64> = coefficients
+                    .iter()
+                    .map(|&[re, im]| C64::new(re, im))
+                    .collect();
+                if c.len().is_multiple_of(2) {
+                    return Err(fail("a boundary has an even number of coefficients".into()));
+                }
+                SmoothCurve::from_coefficients("chart contour", c)
+                    .map(Shape::from)
+                    .map_err(|e| fail(e.to_string()))
+            };
+            let region = Region::new(
+                curve(&c.outer)?,
+                c.holes.iter().map(|h| curve(h)).collect::<Result<_, _>>()?,
+            )
+            .map_err(|e| fail(e.to_string()))?;
+            let map = ConformalMap::from_json(&c.map, &region).map_err(|e| fail(e.to_string()))?;
+            let report = ChartReport::new(
+                &map,
+                c.aspect,
+                c.crowding_estimate,
+                c.crowding,
+                c.clearance,
+                c.build_seconds,
+            );
+            Ok(Chart {
+                piece: c.piece,
+                center: C64::new(c.center[0], c.center[1]),
+                map,
+                report,
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let failed = file
+        .failed
+        .into_iter()
+        .map(|f| match f.stage.as_str() {
+            "workspace" => AtlasError::ChartWorkspace {
+                chart: f.piece,
+                message: f.message,
+            },
+            _ => AtlasError::ChartMap {
+                chart: f.piece,
+                message: f.message,
+            },
+        })
+        .collect();
+    let index = match file.index {
+        Some(saved) => saved
+            .into_index(&cleaned, &charts)
+            .map_err(SavedAtlasError::Index)?,
+        None => ChartIndex::build(&cleaned, &charts),
+    };
+    Ok(Atlas {
+        grid: cleaned,
+        field,
+        decomposition,
+        splits,
+        charts,
+        failed,
+        index,
+        build_seconds: file.build_seconds,
+    })
 }
 
 fn coefficients_of(curve: &SmoothCurve) -> Vec<[f64; 2]> {

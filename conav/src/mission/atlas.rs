@@ -41,8 +41,45 @@ use std::path::Path;
 /// first (only those above the scene's k).
 pub const EXPONENT_CANDIDATES: [u32; 8] = [2, 3, 4, 6, 8, 12, 16, 24];
 
+/// What a scene's atlas is made from, before any decomposition: a grid (the scene's map, or
+/// its workspace rasterised), the robot radius the charts keep from its blocked cells, and the
+/// options.
+#[derive(Clone, Debug)]
+pub struct AtlasSource {
+    pub grid: OccupancyGrid,
+    pub robot_radius: f64,
+    pub params: AtlasParams,
+}
+
+impl AtlasSource {
+    /// The grid decomposed: the plan of an atlas if the decomposition cuts it into more than
+    /// one piece; `None` if one chart serves it, or the robot has no free space (left to one
+    /// map, whose own checks name the problem).
+    pub fn plan(self) -> Option<AtlasPlan> {
+        let decomposed = Decomposed::new(&self.grid, self.robot_radius, &self.params).ok()?;
+        (decomposed.decomposition.pieces.len() > 1).then_some(AtlasPlan {
+            grid: self.grid,
+            robot_radius: self.robot_radius,
+            params: self.params,
+            decomposed,
+        })
+    }
+
+    /// Loads the atlas saved in `path` for this grid and robot radius ([`Atlas::load`]: a
+    /// version-4 file carries its decomposition, so the grid is not decomposed again).
+    pub fn load(&self, path: impl AsRef<Path>) -> Result<Atlas, SavedAtlasError> {
+        Atlas::load(path, &self.grid, self.robot_radius, &self.params)
+    }
+
+    /// The atlas from saved-atlas text (see [`AtlasSource::load`]).
+    pub fn load_text(&self, text: &str) -> Result<Atlas, SavedAtlasError> {
+        Atlas::from_json(text, &self.grid, self.robot_radius, &self.params)
+    }
+}
+
 /// What a scene's atlas is built from: a grid (the scene's map, or its workspace rasterised),
-/// the robot radius the charts keep from its blocked cells, and the options.
+/// the robot radius the charts keep from its blocked cells, the options, and the grid's
+/// decomposition.
 #[derive(Clone, Debug)]
 pub struct AtlasPlan {
     pub grid: OccupancyGrid,
@@ -65,7 +102,8 @@ impl AtlasPlan {
     }
 
     /// Loads the plan's atlas saved in `path` (checked against the plan's grid, robot radius
-    /// and decomposition).
+    /// and decomposition, [`Atlas::from_json_decomposed`]; [`AtlasSource::load`] loads one
+    /// without the decomposition).
     pub fn load(&self, path: impl AsRef<Path>) -> Result<Atlas, SavedAtlasError> {
         Atlas::load_decomposed(path, self.decomposed.clone())
     }
@@ -103,12 +141,11 @@ pub fn atlas_params(scene: &Scene) -> AtlasParams {
     params
 }
 
-/// The atlas `scene` needs, if any: with `atlas = "auto"` (the default for grid maps), a
-/// workspace that the decomposition cuts into more than one piece — a grid map as read, a
-/// workspace given by curves rasterised at [`RASTER_CELLS`] across (its region is already the
-/// robot centre's free space, so the charts keep one cell from the raster's blocked cells). `None`: one chart serves it, and it is mapped
-/// exactly as without atlases.
-pub fn plan_atlas(scene: &Scene) -> Option<AtlasPlan> {
+/// What `scene`'s atlas would be made from, if it may have one (`atlas = "auto"`, the default
+/// for grid maps): a grid map as read, or a workspace given by curves rasterised at
+/// [`RASTER_CELLS`] across (its region is already the robot centre's free space, so the charts
+/// keep one cell from the raster's blocked cells). No decomposition yet ([`AtlasSource::plan`]).
+pub fn atlas_source(scene: &Scene) -> Option<AtlasSource> {
     if scene.atlas == AtlasChoice::Off {
         return None;
     }
@@ -124,15 +161,18 @@ pub fn plan_atlas(scene: &Scene) -> Option<AtlasPlan> {
             (rasterize(&scene.region, resolution), resolution)
         }
     };
-    // A decomposition that fails (no free space for the robot) leaves the scene to one map,
-    // whose own checks name the problem.
-    let decomposed = Decomposed::new(&grid, robot_radius, &params).ok()?;
-    (decomposed.decomposition.pieces.len() > 1).then_some(AtlasPlan {
+    Some(AtlasSource {
         grid,
         robot_radius,
         params,
-        decomposed,
     })
+}
+
+/// The atlas `scene` needs, if any: its [`atlas_source`] decomposed into more than one piece
+/// ([`AtlasSource::plan`]). `None`: one chart serves it, and it is mapped exactly as without
+/// atlases.
+pub fn plan_atlas(scene: &Scene) -> Option<AtlasPlan> {
+    atlas_source(scene)?.plan()
 }
 
 /// Builds the atlas of a plan ([`AtlasPlan::build`]).
