@@ -1,7 +1,7 @@
 //! The decomposition in a saved atlas (version 4): every cell's piece, run-length encoded in
 //! grid order, and the pieces and doors — so a load reads the decomposition instead of
 //! computing it again (the watershed, the merging by crowding cost and the single-chart
-//! estimate: 6 s of a 15 s load on a warehouse map of 1.7 million cells).
+//! estimate: half of a 17 s load on a warehouse map of 1.7 million cells).
 //!
 //! ```text
 //! "decomposition": {
