@@ -5,6 +5,7 @@
 //! ([`crate::atlas_controller`]).
 
 use crate::atlas_controller::{AtlasController, setup_error};
+use crate::atlas_simulate::AtlasSimulation;
 use crate::control::positive;
 use crate::errors::{EvalError, MapError, SimulationError, raise};
 use crate::points::{self, Points};
@@ -13,7 +14,6 @@ use crate::scene::Scene;
 use conav::C64;
 use conav::atlas::Atlas as LibAtlas;
 use conav::atlas::Route;
-use conav::mission::AtlasMission;
 use conav::mission::atlas::{build_atlas, plan_atlas};
 use conav::transform::Transformation;
 use numpy::PyArray1;
@@ -155,71 +155,16 @@ impl Atlas {
         route_dict(py, &route)
     }
 
-    /// atlas.simulate() -> list[dict]
+    /// atlas.simulate() -> AtlasSimulation
     ///
-    /// Runs the scene's robots through the atlas (GIL released), one dict per robot: `index`,
-    /// `model`, `reached_goal`, `stop`, `time`, `t`, `x` (complex positions), `v`, `phi` (the
-    /// navigation function of the chart in use), `chart` (per sample), `theta`, `speed`, `omega`
-    /// (a unicycle's heading, forward speed and turn rate per sample, as `Run`'s; None for
-    /// point robots), `route`, `switch_times`, `closest_to_blocked` (the path's smallest
-    /// distance to an occupied cell).
-    fn simulate<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
-        let atlas = self.inner.clone();
-        let scene = self.scene.get().inner.clone();
-        let runs = py
-            .detach(|| AtlasMission::from_scene(&atlas, &scene).and_then(|m| m.run()))
-            .map_err(|e| raise::<SimulationError>(&e))?;
-        runs.into_iter()
-            .map(|r| {
-                let d = PyDict::new(py);
-                let rec = &r.run.record;
-                d.set_item("index", r.run.index)?;
-                d.set_item("model", r.run.robot.model.name())?;
-                d.set_item("reached_goal", r.run.summary.reached_goal)?;
-                d.set_item("stop", format!("{:?}", rec.stop))?;
-                d.set_item("time", rec.final_time)?;
-                d.set_item(
-                    "t",
-                    PyArray1::from_vec(py, rec.samples.iter().map(|s| s.t).collect()),
-                )?;
-                d.set_item(
-                    "x",
-                    PyArray1::from_vec(py, rec.samples.iter().map(|s| s.x).collect()),
-                )?;
-                d.set_item(
-                    "v",
-                    PyArray1::from_vec(py, rec.samples.iter().map(|s| s.v).collect()),
-                )?;
-                d.set_item(
-                    "phi",
-                    PyArray1::from_vec(py, rec.samples.iter().map(|s| s.phi).collect()),
-                )?;
-                d.set_item(
-                    "chart",
-                    PyArray1::from_vec(py, r.charts.iter().map(|&c| c as i64).collect()),
-                )?;
-                let poses = &rec.poses;
-                let column = |f: fn(&conav::sim::PoseSample) -> f64| -> PyResult<Py<PyAny>> {
-                    Ok(if poses.is_empty() {
-                        py.None()
-                    } else {
-                        PyArray1::from_vec(py, poses.iter().map(f).collect())
-                            .into_any()
-                            .unbind()
-                    })
-                };
-                d.set_item("theta", column(|p| p.theta)?)?;
-                d.set_item("speed", column(|p| p.v)?)?;
-                d.set_item("omega", column(|p| p.omega)?)?;
-                d.set_item("route", r.route.charts())?;
-                d.set_item(
-                    "switch_times",
-                    PyArray1::from_vec(py, r.handovers.iter().map(|h| h.t).collect()),
-                )?;
-                d.set_item("closest_to_blocked", r.closest_to_blocked)?;
-                Ok(d)
-            })
-            .collect()
+    /// Runs the scene's robots through the atlas (GIL released): an `AtlasSimulation` (the
+    /// runs, goal, atlas, summary — the summary.json of `conav simulate` on this scene) of one
+    /// `AtlasRun` per robot: a `Run` (t, x, v, theta/speed/omega, phi, lyapunov, summary, xy,
+    /// as `conav.simulate` gives) with `chart` (per sample), `route` (as `Atlas.route`),
+    /// `switch_times` and `closest_to_blocked`. (It used to return a list of dicts: their
+    /// reached_goal, stop and time are now `run.summary`'s, their route `run.route["charts"]`.)
+    fn simulate(slf: &Bound<'_, Self>) -> PyResult<AtlasSimulation> {
+        crate::atlas_simulate::simulate(slf)
     }
 
     /// atlas.controller(robot=0, *, dt=None, start=None) -> AtlasController

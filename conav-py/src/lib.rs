@@ -8,6 +8,8 @@
 //! * [`map`] — `Map`: build/load/save, batch T, T′, T⁻¹ and point location.
 //! * [`atlas`] — `Atlas`: a building covered by conformal charts — build/load/save, eval with
 //!   the chart of every point, routes, the scene's robots run through it.
+//! * [`atlas_simulate`] — `atlas.simulate()`: `AtlasRun`s (a `Run` with the chart of every
+//!   sample, the route and the hand-over times) and the summary of `conav simulate`.
 //! * [`atlas_controller`] — `AtlasController`: a robot's real-time controller on an atlas (one
 //!   state → command and chart, hand-overs between charts).
 //! * [`report`] — `map.report` / `map.timing()` as the dicts of `conav map --json`.
@@ -22,6 +24,7 @@
 
 pub mod atlas;
 pub mod atlas_controller;
+pub mod atlas_simulate;
 pub mod bench;
 pub mod control;
 pub mod controller;
@@ -51,6 +54,8 @@ fn _conav(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<controller::Controller>()?;
     m.add_class::<simulate::Run>()?;
     m.add_class::<simulate::Simulation>()?;
+    m.add_class::<atlas_simulate::AtlasRun>()?;
+    m.add_class::<atlas_simulate::AtlasSimulation>()?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(bench::rust_eval_seconds, m)?)?;
     m.add_function(wrap_pyfunction!(bench::rust_command_seconds, m)?)?;

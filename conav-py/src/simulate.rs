@@ -11,24 +11,25 @@ use conav::mission::{Mission, MissionParams, RobotRun};
 use conav::navigation::CriticalPointParams;
 use numpy::PyArray1;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyIterator, PyList};
 use serde_json::json;
 
 /// One robot's run: the samples at the start and every accepted step as arrays, and its
 /// summary dict (the fields of a run in `conav simulate --json`). A unicycle's run also has
 /// `theta`, `speed` and `omega` (the CSV's theta, v, omega columns); `v` is the velocity
-/// vector ẋ for every model.
-#[pyclass(frozen, module = "conav", name = "Run")]
+/// vector ẋ for every model. A run through an atlas is an `AtlasRun`, this class with the
+/// chart of every sample and the route ([`crate::atlas_simulate`]).
+#[pyclass(frozen, subclass, module = "conav", name = "Run")]
 pub struct Run {
     /// Index of the robot in the scene.
     #[pyo3(get)]
-    index: usize,
+    pub(crate) index: usize,
     /// "kinematic", "dynamic" or "unicycle".
     #[pyo3(get)]
-    model: &'static str,
+    pub(crate) model: &'static str,
     /// Times, shape (N,).
     #[pyo3(get)]
-    t: Py<PyAny>,
+    pub(crate) t: Py<PyAny>,
     /// Positions (complex), shape (N,).
     #[pyo3(get)]
     x: Py<PyAny>,
@@ -55,7 +56,7 @@ pub struct Run {
     /// boundary, time, steps, evaluations, lyapunov check, unicycle (limits against the
     /// recorded v, ω and the final heading; None for point robots), verified.
     #[pyo3(get)]
-    summary: Py<PyAny>,
+    pub(crate) summary: Py<PyAny>,
 }
 
 #[pymethods]
@@ -83,7 +84,8 @@ impl Run {
 }
 
 /// The outcome of `simulate`: the runs in scene order, the goal, k, the critical-point check
-/// of the exponent and the whole summary (the dict `conav simulate --json` prints).
+/// of the exponent and the whole summary (the dict `conav simulate --json` prints). A sequence
+/// of its runs: `len`, indexing and iteration as on `runs`.
 #[pyclass(frozen, module = "conav", name = "Simulation")]
 pub struct Simulation {
     /// The runs, one per scene robot.
@@ -109,18 +111,24 @@ impl Simulation {
     /// True if every run reached the goal, kept a positive clearance and V never rose.
     #[getter]
     fn verified(&self, py: Python<'_>) -> PyResult<bool> {
-        for r in &self.runs {
-            if !r
-                .get()
-                .summary
-                .bind(py)
-                .get_item("verified")?
-                .extract::<bool>()?
-            {
-                return Ok(false);
-            }
-        }
-        Ok(true)
+        all_verified(py, self.runs.iter().map(|r| r.get()))
+    }
+
+    fn __len__(&self) -> usize {
+        self.runs.len()
+    }
+
+    /// `sim[i]` is `sim.runs[i]` (negative indices and slices as on a list).
+    fn __getitem__<'py>(
+        &self,
+        py: Python<'py>,
+        index: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        PyList::new(py, &self.runs)?.as_any().get_item(index)
+    }
+
+    fn __iter__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyIterator>> {
+        PyList::new(py, &self.runs)?.as_any().try_iter()
     }
 
     fn __repr__(&self) -> String {
@@ -238,7 +246,21 @@ pub fn simulate(
     })
 }
 
-fn to_run(py: Python<'_>, r: &RobotRun, summary: &serde_json::Value) -> PyResult<Run> {
+/// True if every run's summary says `verified`.
+pub(crate) fn all_verified<'a>(
+    py: Python<'_>,
+    runs: impl IntoIterator<Item = &'a Run>,
+) -> PyResult<bool> {
+    for r in runs {
+        if !r.summary.bind(py).get_item("verified")?.extract::<bool>()? {
+            return Ok(false);
+        }
+    }
+    Ok(true)
+}
+
+/// A run's arrays and `summary` (with `verified` added).
+pub(crate) fn to_run(py: Python<'_>, r: &RobotRun, summary: &serde_json::Value) -> PyResult<Run> {
     let s = &r.record.samples;
     let summary = report::to_python(py, summary)?;
     summary

@@ -34,7 +34,8 @@ def test_stubs_match_the_module():
     assert stubbed - aliases <= public, f"stubbed but not exported: {stubbed - aliases - public}"
     assert (STUB.parent / "py.typed").exists()
     for cls in [conav.Scene, conav.Map, conav.Navigation, conav.SphereNavigation, conav.Kinematic,
-                conav.Dynamic, conav.Unicycle, conav.Controller, conav.Run, conav.Simulation]:
+                conav.Dynamic, conav.Unicycle, conav.Controller, conav.Run, conav.Simulation,
+                conav.AtlasRun, conav.AtlasSimulation]:
         node = next(n for n in tree.body if isinstance(n, ast.ClassDef) and n.name == cls.__name__)
         in_stub = {m.name for m in node.body if isinstance(m, ast.FunctionDef)}
         in_stub |= {m.target.id for m in node.body if isinstance(m, ast.AnnAssign)}

@@ -1,6 +1,7 @@
 """conav.Atlas on the shipped three-room building: the charts agree with `conav map --json`,
 eval answers with the chart and agrees bit for bit with `conav eval`, save/load round-trips,
-the robots arrive through the doors and keep the robot radius from every occupied cell."""
+the robots arrive through the doors and keep the robot radius from every occupied cell, and
+their typed runs are `conav simulate`'s summary.json and trajectories.csv."""
 
 import json
 import subprocess
@@ -71,18 +72,115 @@ def test_save_and_load_round_trip(building, tmp_path):
         conav.Atlas.load(path, scene)
 
 
-def test_robots_arrive_through_the_doors(building):
+@pytest.fixture(scope="module")
+def runs(building):
+    _, atlas = building
+    return atlas.simulate()
+
+
+def test_robots_arrive_through_the_doors(building, runs):
     _, atlas = building
     route = atlas.route(1.5 + 1.0j, 13.0 + 8.0j)
     assert len(route["charts"]) >= 3 and route["local_goals"][-1] == 13.0 + 8.0j
-    for run in atlas.simulate():
-        assert run["reached_goal"], run["stop"]
-        assert run["closest_to_blocked"] >= 0.2
-        assert len(run["switch_times"]) == len(run["route"]) - 1
-        assert run["t"].shape == run["chart"].shape == run["x"].shape
+    assert len(runs) == 4 and runs.verified
+    for run in runs:
+        assert run.summary["reached_goal"], run.summary["stop"]
+        assert run.summary["verified"], run.summary
+        assert run.closest_to_blocked >= 0.2
+        assert len(run.switch_times) == len(run.route["charts"]) - 1
+        assert run.t.shape == run.chart.shape == run.x.shape == run.phi.shape
         # The chart column follows the route.
-        seen = [int(c) for k, c in enumerate(run["chart"]) if k == 0 or c != run["chart"][k - 1]]
-        assert seen == run["route"]
+        seen = [int(c) for k, c in enumerate(run.chart) if k == 0 or c != run.chart[k - 1]]
+        assert seen == run.route["charts"]
+
+
+def test_runs_are_typed_like_one_map_runs(building, runs):
+    """atlas.simulate() gives an AtlasSimulation of AtlasRuns: Runs (the arrays and names of
+    conav.simulate) with the chart per sample, the route Atlas.route plans from the robot's
+    start, hand-over times at the samples where the chart changes."""
+    _, atlas = building
+    assert isinstance(runs, conav.AtlasSimulation)
+    assert runs.atlas is atlas and runs.goal == 13.0 + 8.0j
+    assert [r.index for r in runs] == [0, 1, 2, 3]
+    assert runs[-1] is runs.runs[-1] and [r.index for r in runs[1:3]] == [1, 2]
+    with pytest.raises(IndexError):
+        runs[4]
+    assert repr(runs) == "AtlasSimulation(runs=4, goal=(13, 8), charts=6, verified=True)"
+    starts = [1.5 + 1.0j, 2.5 + 7.5j, 7.5 + 6.0j, 14.0 + 1.0j]
+    for run in runs:
+        assert isinstance(run, conav.AtlasRun) and isinstance(run, conav.Run)
+        n = len(run.t)
+        assert run.chart.dtype == np.int64 and run.chart.shape == (n,)
+        assert run.x.dtype == np.complex128 and run.v.shape == run.lyapunov.shape == (n,)
+        assert run.xy.shape == (n, 2) and (run.xy[:, 0] == run.x.real).all()
+        if run.model == "unicycle":
+            assert run.theta.shape == run.speed.shape == run.omega.shape == (n,)
+        else:
+            assert run.theta is None and run.speed is None and run.omega is None
+        # The route is the one Atlas.route plans from the robot's start.
+        start = complex(*run.summary["start"])
+        assert start == starts[run.index]
+        planned = atlas.route(start, runs.goal)
+        assert run.route["charts"] == planned["charts"], (run.index, run.route, planned)
+        assert np.array_equal(run.route["local_goals"], planned["local_goals"])
+        assert np.array_equal(run.route["balls"], planned["balls"])
+        assert run.route["length"] == planned["length"]
+        assert run.summary["route"]["charts"] == planned["charts"]
+        # Hand-overs: strictly increasing, each at the last sample of a chart.
+        times = run.switch_times
+        assert (np.diff(times) > 0).all(), times
+        changes = np.flatnonzero(np.diff(run.chart))
+        assert np.array_equal(run.t[changes], times), (run.index, run.t[changes], times)
+        assert [s["t"] for s in run.summary["switches"]] == list(times)
+        assert [s["from"] for s in run.summary["switches"]] == list(run.chart[changes])
+        assert [s["to"] for s in run.summary["switches"]] == list(run.chart[changes + 1])
+        assert run.closest_to_blocked == run.summary["closest_to_blocked"]
+        charts = ", ".join(str(c) for c in planned["charts"])
+        switches = ", ".join(f"{t:.4f}" for t in times)
+        assert repr(run) == (
+            f"AtlasRun(index={run.index}, model={run.model}, samples={n}, route=[{charts}], "
+            f"switch_times=[{switches}], stop=GoalReached, verified=True)"
+        ), repr(run)
+
+
+def test_simulation_agrees_with_the_cli(building, runs, cli, tmp_path):
+    """The summary is the summary.json `conav simulate` writes for the scene (but the clock
+    and `verified`), and the arrays are its trajectories.csv columns, bit for bit."""
+    scene, atlas = building
+    atlas.save(tmp_path / "building.atlas.json")
+    out = tmp_path / "out"
+    subprocess.run(
+        [cli, "simulate", str(BUILDING), "--map", str(tmp_path / "building.atlas.json"),
+         "--out", str(out)],
+        capture_output=True,
+        check=True,
+    )
+    cli_summary = json.loads((out / "summary.json").read_text())
+    summary = dict(runs.summary)
+    for s in (summary, cli_summary):
+        assert s.pop("simulation_seconds") >= 0
+    assert summary.pop("runs") == cli_summary.pop("runs")
+    assert summary == cli_summary
+    # Each run's summary is its entry, with `verified`.
+    for run, entry in zip(runs, runs.summary["runs"]):
+        assert {k: v for k, v in run.summary.items() if k != "verified"} == entry
+        assert run.summary["verified"] is True
+    rows = (out / "trajectories.csv").read_text().splitlines()
+    header = rows[0].split(",")
+    table = [[float(v) if v else np.nan for v in row.split(",")] for row in rows[1:]]
+    table = np.array(table)
+    col = {name: table[:, k] for k, name in enumerate(header)}
+    for run in runs:
+        mask = col["run"] == run.index
+        assert np.array_equal(run.t, col["t"][mask])
+        assert np.array_equal(run.x, col["x"][mask] + 1j * col["y"][mask])
+        assert np.array_equal(run.v, col["vx"][mask] + 1j * col["vy"][mask])
+        assert np.array_equal(run.phi, col["phi"][mask])
+        assert np.array_equal(run.chart, col["chart"][mask].astype(np.int64))
+        if run.model == "unicycle":
+            assert np.array_equal(run.theta, col["theta"][mask])
+            assert np.array_equal(run.speed, col["v"][mask])
+            assert np.array_equal(run.omega, col["omega"][mask])
 
 
 def test_a_scene_one_chart_serves_is_refused(building):
@@ -95,26 +193,20 @@ def test_a_scene_one_chart_serves_is_refused(building):
         atlas.route(1.5 + 1.0j, 5.0 + 5.0j)
 
 
-@pytest.fixture(scope="module")
-def runs(building):
-    _, atlas = building
-    return atlas.simulate()
-
-
 def test_controller_reproduces_the_simulated_commands(building, runs):
     """At every sample of a kinematic robot's simulated run, the controller's velocity is the
     one the Rust simulator recorded, bit for bit, from the same chart; at each hand-over sample
     (the last of a stage, inside its ball) the controller has switched to the next chart."""
     scene, atlas = building
-    kinematic = [r for r in runs if r["model"] == "kinematic"]
+    kinematic = [r for r in runs if r.model == "kinematic"]
     assert len(kinematic) >= 2
     for run in kinematic:
-        ctrl = atlas.controller(run["index"])
+        ctrl = atlas.controller(run.index)
         assert ctrl.model == "kinematic" and ctrl.stage == 0
-        assert ctrl.route["charts"] == run["route"]
-        route = run["route"]
+        assert ctrl.route["charts"] == run.route["charts"]
+        route = run.route["charts"]
         switched = 0
-        for x, v, chart in zip(run["x"], run["v"], run["chart"]):
+        for x, v, chart in zip(run.x, run.v, run.chart):
             u, used = ctrl.command(complex(x))
             if used == chart:
                 assert u == complex(v), (x, u, v)
@@ -122,10 +214,10 @@ def test_controller_reproduces_the_simulated_commands(building, runs):
                 # The sample where the simulated stage stopped inside its ball.
                 assert route.index(used) == route.index(int(chart)) + 1, (x, used, chart)
                 switched += 1
-        assert switched == len(run["switch_times"]) == len(route) - 1
+        assert switched == len(run.switch_times) == len(route) - 1
         assert ctrl.stage == len(route) - 1 and ctrl.chart == route[-1]
         # Real pairs in, a real pair out.
-        u, _ = ctrl.command(np.array([run["x"][-1].real, run["x"][-1].imag]))
+        u, _ = ctrl.command(np.array([run.x[-1].real, run.x[-1].imag]))
         assert u.shape == (2,)
 
 
@@ -133,14 +225,12 @@ def test_unicycle_controller_reproduces_the_simulated_turn_rates(building, runs)
     """The unicycle's turn rate at every sample of its simulated run is the controller's, bit
     for bit (its forward speed to rounding: the record's is Re(v e^{iθ} e^{−iθ}))."""
     _, atlas = building
-    (run,) = [r for r in runs if r["model"] == "unicycle"]
-    assert run["theta"].shape == run["omega"].shape == run["t"].shape
-    ctrl = atlas.controller(run["index"])
-    route = run["route"]
+    (run,) = [r for r in runs if r.model == "unicycle"]
+    assert run.theta.shape == run.omega.shape == run.t.shape
+    ctrl = atlas.controller(run.index)
+    route = run.route["charts"]
     switched = 0
-    for x, theta, speed, omega, chart in zip(
-        run["x"], run["theta"], run["speed"], run["omega"], run["chart"]
-    ):
+    for x, theta, speed, omega, chart in zip(run.x, run.theta, run.speed, run.omega, run.chart):
         (v, w), used = ctrl.command((x.real, x.imag, theta))
         if used == chart:
             assert w == omega and abs(v - speed) <= 1e-15 * max(abs(v), 1e-300), (x, v, w)
@@ -148,7 +238,7 @@ def test_unicycle_controller_reproduces_the_simulated_turn_rates(building, runs)
             assert route.index(used) == route.index(int(chart)) + 1
             switched += 1
     assert switched == len(route) - 1
-    assert all(r["theta"] is None for r in runs if r["model"] != "unicycle")
+    assert all(r.theta is None for r in runs if r.model != "unicycle")
 
 
 def test_controller_drives_every_robot_to_the_goal(building):

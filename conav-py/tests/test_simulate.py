@@ -1,5 +1,5 @@
 """simulate(scene): per-run arrays consistent with the summary, every paper-fig2 robot
-verified; a moved goal reuses the map."""
+verified; the outcome is a sequence of its runs; a moved goal reuses the map."""
 
 import numpy as np
 
@@ -24,6 +24,10 @@ def test_fig2_simulation(fig2_scene, fig2):
         nav = fig2.navigation()
         assert np.abs(nav.value(run.x[:-1]) - run.phi[:-1]).max() < 1e-15
         assert run.xy.shape == (n, 2) and np.array_equal(run.xy[:, 1], run.x.imag)
+    # A sequence of its runs, as atlas.simulate()'s AtlasSimulation is.
+    assert len(sim) == 4 and list(sim) == sim.runs
+    assert sim[0] is sim.runs[0] and sim[-1] is sim.runs[3] and sim[1:3] == sim.runs[1:3]
+    assert repr(sim[0]).startswith("Run(index=0, model=")
 
 
 def test_moved_goal(fig2_scene, fig2):

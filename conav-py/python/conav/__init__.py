@@ -23,7 +23,7 @@ A building (a grid map with rooms behind doors) is covered by an atlas of charts
 
     atlas = conav.Atlas.build(conav.Scene.load("scenes/three-rooms/three-rooms.toml"))
     chart, w, dw = atlas.eval(np.array([1.5 + 1j]))  # the chart of each point, its T and T′
-    runs = atlas.simulate()                   # per robot: t, x, phi, chart, route, switches
+    sim = atlas.simulate()                    # AtlasRuns: a Run's arrays, chart, route, switch_times
     ctrl = atlas.controller(0)                # robots[0]'s real-time controller on the charts
     u, chart = ctrl.command(1.5 + 1j)         # state → command and the chart that gave it
 
@@ -37,6 +37,8 @@ from ._conav import (
     INSIDE,
     Atlas,
     AtlasController,
+    AtlasRun,
+    AtlasSimulation,
     MAX_EXPONENT,
     ON_BOUNDARY,
     OUTSIDE,
@@ -65,6 +67,8 @@ from ._conav import (
 __all__ = [
     "Atlas",
     "AtlasController",
+    "AtlasRun",
+    "AtlasSimulation",
     "ControlError",
     "Controller",
     "Dynamic",

@@ -1,7 +1,7 @@
 """Type stubs of conav (the classes live in the compiled module conav._conav)."""
 
 from os import PathLike
-from typing import Any, Dict, List, Literal, Optional, Sequence, Tuple, Union, overload
+from typing import Any, Dict, Iterator, Literal, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -200,10 +200,12 @@ class Atlas:
         then NaN values) and that chart's map, in the forms of Map.eval."""
     def route(self, start: complex, goal: complex) -> Dict[str, Any]:
         """charts, local_goals (complex), balls, length of the route from start to goal."""
-    def simulate(self) -> List[Dict[str, Any]]:
-        """The scene's robots run through the charts: per robot index, model, reached_goal,
-        stop, time, t, x, v, phi, chart (per sample), theta, speed, omega (unicycles; else
-        None), route, switch_times, closest_to_blocked."""
+    def simulate(self) -> AtlasSimulation:
+        """The scene's robots run through the charts (GIL released): one AtlasRun per robot —
+        a Run's arrays and summary, plus chart (per sample), route (as Atlas.route),
+        switch_times, closest_to_blocked — and the summary.json of `conav simulate`.
+        (It used to return a list of dicts: their reached_goal, stop and time are now in
+        run.summary, their route (a list of charts) is run.route["charts"].)"""
     def controller(
         self,
         robot: int = 0,
@@ -450,7 +452,7 @@ class Controller:
         """Kinematic: velocity; dynamic: force (complex or (2,) as the state); unicycle: (v, omega)."""
 
 class Run:
-    """One robot's run: arrays of the samples and the summary."""
+    """One robot's run: arrays of the samples and the summary (with `verified`)."""
 
     index: int
     model: str
@@ -467,8 +469,44 @@ class Run:
     def xy(self) -> npt.NDArray[np.float64]:
         """Positions as (N, 2)."""
 
+class AtlasRun(Run):
+    """One robot's run through an atlas: a Run (phi is the navigation function of the chart in
+    use, lyapunov each stage's own; summary has the fields of a run in `conav simulate`'s
+    summary.json for an atlas scene: verdict, route, switches, stages, …) and the charts."""
+
+    chart: npt.NDArray[np.int64]
+    """The chart of every sample, shape (N,)."""
+    route: Dict[str, Any]
+    """The route planned from the robot's start: charts, local_goals, balls, length, as
+    Atlas.route."""
+    switch_times: npt.NDArray[np.float64]
+    """Hand-over times, increasing; each is the time of the last sample on the chart handed
+    over from (len(route["charts"]) - 1 of them for a run that arrived)."""
+    closest_to_blocked: float
+    """The path's smallest distance to an occupied, unknown or outside cell."""
+
+class AtlasSimulation:
+    """The outcome of `Atlas.simulate`: a sequence of its runs (len, indexing, iteration)."""
+
+    runs: list[AtlasRun]
+    goal: complex
+    atlas: Atlas
+    summary: dict[str, Any]
+    """goal, navigation, atlas (report), simulation_seconds, runs: `conav simulate`'s
+    summary.json."""
+    @property
+    def verified(self) -> bool:
+        """Every run reached the goal safely with a non-increasing Lyapunov function on every
+        stage."""
+    @overload
+    def __getitem__(self, index: int) -> AtlasRun: ...
+    @overload
+    def __getitem__(self, index: slice) -> list[AtlasRun]: ...
+    def __len__(self) -> int: ...
+    def __iter__(self) -> Iterator[AtlasRun]: ...
+
 class Simulation:
-    """The outcome of `simulate`."""
+    """The outcome of `simulate`: a sequence of its runs (len, indexing, iteration)."""
 
     runs: list[Run]
     goal: complex
@@ -478,6 +516,12 @@ class Simulation:
     @property
     def verified(self) -> bool:
         """Every run reached the goal safely with a non-increasing Lyapunov function."""
+    @overload
+    def __getitem__(self, index: int) -> Run: ...
+    @overload
+    def __getitem__(self, index: slice) -> list[Run]: ...
+    def __len__(self) -> int: ...
+    def __iter__(self) -> Iterator[Run]: ...
 
 def simulate(
     scene: Scene,
