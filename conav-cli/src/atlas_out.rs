@@ -191,21 +191,7 @@ pub fn run<'a>(scene: &Scene, atlas: &'a Atlas, path: &Path) -> Result<AtlasOutc
         .run()
         .with_context(|| format!("simulating {}", path.display()))?;
     let seconds = started.elapsed().as_secs_f64();
-    let verdicts = runs
-        .iter()
-        .map(|r| {
-            let last = r.stages.last().expect("a run has a stage");
-            let nav = mission
-                .stage_navigation(last.chart, last.goal)
-                .expect("the stage's navigation");
-            let mut verdict = Verdict::of(&last.run, &nav.nav, &nav.critical, mission.sim_params());
-            if !r.run.summary.reached_goal && last.ball > 0.0 {
-                // Stopped before its last stage (time limit at a hand-over): not arrived.
-                verdict = Verdict::of(&r.run, &nav.nav, &nav.critical, mission.sim_params());
-            }
-            verdict
-        })
-        .collect();
+    let verdicts = runs.iter().map(|r| mission.verdict(r)).collect();
     Ok(AtlasOutcome {
         mission,
         runs,

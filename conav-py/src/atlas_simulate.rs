@@ -8,7 +8,7 @@ use crate::errors::{SimulationError, raise};
 use crate::report;
 use crate::simulate::{Run, all_verified, to_run};
 use conav::C64;
-use conav::mission::{AtlasMission, ChartedRun, MissionError, Verdict};
+use conav::mission::{AtlasMission, ChartedRun, MissionError};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyIterator, PyList};
@@ -181,21 +181,6 @@ fn point(z: C64) -> Value {
     json!([z.re, z.im])
 }
 
-/// How a run ended, judged on its last stage (on the whole run if it stopped before its last
-/// stage: the time limit at a hand-over), as `conav simulate` judges it.
-fn verdict(mission: &AtlasMission<'_>, r: &ChartedRun) -> Verdict {
-    let last = r.stages.last().expect("a run has a stage");
-    let nav = mission
-        .stage_navigation(last.chart, last.goal)
-        .expect("every stage's navigation is built with the mission");
-    let run = if !r.run.summary.reached_goal && last.ball > 0.0 {
-        &r.run
-    } else {
-        &last.run
-    };
-    Verdict::of(run, &nav.nav, &nav.critical, mission.sim_params())
-}
-
 /// A run's entry in the summary.json of `conav simulate` on an atlas scene, field for field
 /// (`conav-py/tests/test_atlas.py` compares them).
 fn run_json(mission: &AtlasMission<'_>, r: &ChartedRun) -> Value {
@@ -203,7 +188,7 @@ fn run_json(mission: &AtlasMission<'_>, r: &ChartedRun) -> Value {
     json!({
         "robot": r.run.index,
         "model": r.run.robot.model.name(),
-        "verdict": verdict(mission, r).to_string(),
+        "verdict": mission.verdict(r).to_string(),
         "start": point(s.start),
         "reached_goal": s.reached_goal,
         "stop": format!("{:?}", s.stop),

@@ -7,7 +7,7 @@
 use conav::C64;
 use conav::atlas::samples;
 use conav::mission::atlas::{build_atlas, plan_atlas};
-use conav::mission::{AtlasMission, ChartedRun};
+use conav::mission::{AtlasMission, ChartedRun, Ending};
 use conav::scene::Scene;
 
 const RADIUS: f64 = 0.2;
@@ -111,6 +111,10 @@ fn every_model_crosses_the_door_on_both_functions() {
         for run in &runs {
             if function == "harmonic" || run.run.index != 1 {
                 check(run, &format!("{function} robots[{}]", run.run.index));
+                // The verdict speaks of the whole run, not of its last stage.
+                let verdict = mission.verdict(run);
+                assert_eq!(verdict.ending, Ending::Arrived, "{function}");
+                assert_eq!(verdict.time, run.run.record.final_time, "{function}");
             }
         }
         // The three starts in the west room switch once; the one in the east room never.

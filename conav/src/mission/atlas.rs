@@ -17,6 +17,7 @@
 //! stage ([`ChartedRun::stages`]); [`ChartedRun::closest_to_blocked`] measures the clearance
 //! from the occupied cells themselves along the densified path.
 
+use super::arrival::Verdict;
 use super::error::{MissionError, RobotError};
 use super::lyapunov::LyapunovCheck;
 use super::outcome::{RobotRun, RunSummary};
@@ -336,6 +337,22 @@ impl<'a> AtlasMission<'a> {
 
     pub fn sim_params(&self) -> &SimParams {
         &self.sim
+    }
+
+    /// How `run` (one of [`AtlasMission::run`]'s) ended: judged on its last stage, with the
+    /// time of the whole run; on the whole run if it stopped before its last stage (the time
+    /// limit at a hand-over).
+    pub fn verdict(&self, run: &ChartedRun) -> Verdict {
+        let last = run.stages.last().expect("a run has a stage");
+        let nav = self
+            .stage_navigation(last.chart, last.goal)
+            .expect("every stage's navigation is built with the mission");
+        if !run.run.summary.reached_goal && last.ball > 0.0 {
+            return Verdict::of(&run.run, &nav.nav, &nav.critical, &self.sim);
+        }
+        let mut verdict = Verdict::of(&last.run, &nav.nav, &nav.critical, &self.sim);
+        verdict.time += last.t_start;
+        verdict
     }
 
     /// Runs every robot (in parallel) in scene order; the first failing robot is the error.
