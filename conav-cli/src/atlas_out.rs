@@ -314,10 +314,6 @@ pub fn trajectories_csv(runs: &[ChartedRun]) -> String {
     out
 }
 
-fn point(z: conav::C64) -> Value {
-    json!([z.re, z.im])
-}
-
 /// summary.json of an atlas run: the atlas, and per robot its route, hand-overs and stages.
 pub fn summary_json(scene: &Scene, outcome: &AtlasOutcome<'_>) -> Value {
     let atlas = outcome.mission.atlas();
@@ -328,56 +324,11 @@ pub fn summary_json(scene: &Scene, outcome: &AtlasOutcome<'_>) -> Value {
     let runs: Vec<Value> = outcome
         .runs
         .iter()
-        .zip(&outcome.verdicts)
-        .map(|(r, verdict)| {
-            let s = &r.run.summary;
-            json!({
-                "robot": r.run.index,
-                "model": r.run.robot.model.name(),
-                "verdict": verdict.to_string(),
-                "start": point(s.start),
-                "reached_goal": s.reached_goal,
-                "stop": format!("{:?}", s.stop),
-                "final_distance": s.final_distance,
-                "final_speed": s.final_speed,
-                "time": s.time,
-                "steps": s.accepted_steps,
-                "min_clearance": s.min_clearance,
-                "closest_to_blocked": r.closest_to_blocked,
-                "lyapunov_per_stage": s.lyapunov.non_increasing,
-                "route": {
-                    "charts": r.route.charts(),
-                    "length": r.route.length,
-                    "local_goals": r.route.stages.iter().map(|st| point(st.goal)).collect::<Vec<_>>(),
-                },
-                "switches": r.handovers.iter().map(|h| json!({
-                    "t": h.t,
-                    "from": h.from,
-                    "to": h.to,
-                    "at": point(h.at),
-                    "local_goal": point(h.local_goal),
-                    "ball": h.ball,
-                })).collect::<Vec<_>>(),
-                "stages": r.stages.iter().map(|st| {
-                    let nav = outcome.mission.stage_navigation(st.chart, st.goal);
-                    json!({
-                        "chart": st.chart,
-                        "goal": point(st.goal),
-                        "t_start": st.t_start,
-                        "time": st.run.summary.time,
-                        "stop": format!("{:?}", st.run.summary.stop),
-                        "k": nav.and_then(|n| n.nav.sphere_function().exponent()),
-                        "critical_points_ok": nav.map(|n| n.critical.ok),
-                        "lyapunov_non_increasing": st.run.summary.lyapunov.non_increasing,
-                        "min_clearance": st.run.summary.min_clearance,
-                    })
-                }).collect::<Vec<_>>(),
-            })
-        })
+        .map(|r| conav::report::atlas_run_json(&outcome.mission, r))
         .collect();
     let goal = outcome.mission.goal();
     json!({
-        "goal": point(goal),
+        "goal": conav::report::point_json(goal),
         "navigation": { "function": function },
         "atlas": conav::report::atlas_json(atlas),
         "simulation_seconds": outcome.seconds,

@@ -130,14 +130,17 @@ pub fn simulate(atlas: &Bound<'_, Atlas>) -> PyResult<AtlasSimulation> {
         let started = std::time::Instant::now();
         let runs = mission.run()?;
         let seconds = started.elapsed().as_secs_f64();
-        let summaries: Vec<Value> = runs.iter().map(|r| run_json(&mission, r)).collect();
+        let summaries: Vec<Value> = runs
+            .iter()
+            .map(|r| conav::report::atlas_run_json(&mission, r))
+            .collect();
         let function = scene
             .navigation
             .map(|n| n.function.name())
             .unwrap_or("koditschek-rimon");
         let goal = mission.goal();
         let summary = json!({
-            "goal": point(goal),
+            "goal": conav::report::point_json(goal),
             "navigation": { "function": function },
             "atlas": conav::report::atlas_json(&lib),
             "simulation_seconds": seconds,
@@ -174,57 +177,5 @@ fn atlas_run(py: Python<'_>, r: &ChartedRun) -> PyResult<AtlasRun> {
             .unbind(),
         closest_to_blocked: r.closest_to_blocked,
         route_charts: r.route.charts(),
-    })
-}
-
-fn point(z: C64) -> Value {
-    json!([z.re, z.im])
-}
-
-/// A run's entry in the summary.json of `conav simulate` on an atlas scene, field for field
-/// (`conav-py/tests/test_atlas.py` compares them).
-fn run_json(mission: &AtlasMission<'_>, r: &ChartedRun) -> Value {
-    let s = &r.run.summary;
-    json!({
-        "robot": r.run.index,
-        "model": r.run.robot.model.name(),
-        "verdict": mission.verdict(r).to_string(),
-        "start": point(s.start),
-        "reached_goal": s.reached_goal,
-        "stop": format!("{:?}", s.stop),
-        "final_distance": s.final_distance,
-        "final_speed": s.final_speed,
-        "time": s.time,
-        "steps": s.accepted_steps,
-        "min_clearance": s.min_clearance,
-        "closest_to_blocked": r.closest_to_blocked,
-        "lyapunov_per_stage": s.lyapunov.non_increasing,
-        "route": {
-            "charts": r.route.charts(),
-            "length": r.route.length,
-            "local_goals": r.route.stages.iter().map(|st| point(st.goal)).collect::<Vec<_>>(),
-        },
-        "switches": r.handovers.iter().map(|h| json!({
-            "t": h.t,
-            "from": h.from,
-            "to": h.to,
-            "at": point(h.at),
-            "local_goal": point(h.local_goal),
-            "ball": h.ball,
-        })).collect::<Vec<_>>(),
-        "stages": r.stages.iter().map(|st| {
-            let nav = mission.stage_navigation(st.chart, st.goal);
-            json!({
-                "chart": st.chart,
-                "goal": point(st.goal),
-                "t_start": st.t_start,
-                "time": st.run.summary.time,
-                "stop": format!("{:?}", st.run.summary.stop),
-                "k": nav.and_then(|n| n.nav.sphere_function().exponent()),
-                "critical_points_ok": nav.map(|n| n.critical.ok),
-                "lyapunov_non_increasing": st.run.summary.lyapunov.non_increasing,
-                "min_clearance": st.run.summary.min_clearance,
-            })
-        }).collect::<Vec<_>>(),
     })
 }

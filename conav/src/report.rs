@@ -2,9 +2,10 @@
 //! the Python package's `map.report`): a map's build report, its fast evaluator, how a grid
 //! map became the workspace, and an atlas's charts. Non-finite numbers become `null`.
 
+use crate::C64;
 use crate::atlas::Atlas;
 use crate::conformal::{ConformalMap, KoebeReport, cells::Cells};
-use crate::mission::RobotRun;
+use crate::mission::{AtlasMission, ChartedRun, RobotRun};
 use crate::scene::Scene;
 use serde_json::{Value, json};
 
@@ -151,5 +152,58 @@ pub fn unicycle_json(r: &RobotRun) -> Value {
         "final_theta": last.theta,
         "final_heading": u.final_heading,
         "heading_error": u.final_heading.map(|h| crate::control::unicycle::wrap(last.theta - h).abs()),
+    })
+}
+
+/// A point as `[x, y]`.
+pub fn point_json(z: C64) -> Value {
+    json!([z.re, z.im])
+}
+
+/// One robot's entry in the summary.json of `conav simulate` on an atlas scene (and in the
+/// Python package's `AtlasRun.summary`): verdict, outcome, route, hand-overs and stages.
+pub fn atlas_run_json(mission: &AtlasMission<'_>, r: &ChartedRun) -> Value {
+    let s = &r.run.summary;
+    json!({
+        "robot": r.run.index,
+        "model": r.run.robot.model.name(),
+        "verdict": mission.verdict(r).to_string(),
+        "start": point_json(s.start),
+        "reached_goal": s.reached_goal,
+        "stop": format!("{:?}", s.stop),
+        "final_distance": s.final_distance,
+        "final_speed": s.final_speed,
+        "time": s.time,
+        "steps": s.accepted_steps,
+        "min_clearance": s.min_clearance,
+        "closest_to_blocked": r.closest_to_blocked,
+        "lyapunov_per_stage": s.lyapunov.non_increasing,
+        "route": {
+            "charts": r.route.charts(),
+            "length": r.route.length,
+            "local_goals": r.route.stages.iter().map(|st| point_json(st.goal)).collect::<Vec<_>>(),
+        },
+        "switches": r.handovers.iter().map(|h| json!({
+            "t": h.t,
+            "from": h.from,
+            "to": h.to,
+            "at": point_json(h.at),
+            "local_goal": point_json(h.local_goal),
+            "ball": h.ball,
+        })).collect::<Vec<_>>(),
+        "stages": r.stages.iter().map(|st| {
+            let nav = mission.stage_navigation(st.chart, st.goal);
+            json!({
+                "chart": st.chart,
+                "goal": point_json(st.goal),
+                "t_start": st.t_start,
+                "time": st.run.summary.time,
+                "stop": format!("{:?}", st.run.summary.stop),
+                "k": nav.and_then(|n| n.nav.sphere_function().exponent()),
+                "critical_points_ok": nav.map(|n| n.critical.ok),
+                "lyapunov_non_increasing": st.run.summary.lyapunov.non_increasing,
+                "min_clearance": st.run.summary.min_clearance,
+            })
+        }).collect::<Vec<_>>(),
     })
 }
