@@ -295,8 +295,8 @@ impl ComposedMap {
                         counts[b] = nodes::refined_count(
                             &map.boundary_circle_coordinates(b),
                             params.tolerance,
-                        )
-                        .min(params.max_nodes);
+                            params.max_nodes,
+                        );
                     }
                     refinements += 1;
                     continue;

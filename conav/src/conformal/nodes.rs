@@ -66,15 +66,16 @@ pub fn spectral_tail(values: &[C64]) -> f64 {
 /// A larger node count for samples whose spectral tail is above `tol`: four times the count
 /// while the tail is above √tol (far from resolved), else twice. (Extrapolating the decay seen
 /// at low counts overshoots: aliasing inflates the top coefficients, and the dense solve is
-/// cubic in n, so one more cheap resolution probe costs less than a too-large count.)
-pub fn refined_count(values: &[C64], tol: f64) -> usize {
+/// cubic in n, so one more cheap resolution probe costs less than a too-large count.) At most
+/// `cap` (itself at most [`MAX_NODES`]).
+pub fn refined_count(values: &[C64], tol: f64, cap: usize) -> usize {
     let n = values.len();
     let factor = if spectral_tail(values) > tol.sqrt() {
         4
     } else {
         2
     };
-    (factor * n).min(MAX_NODES)
+    (factor * n).min(cap.min(MAX_NODES))
 }
 
 /// Nodes needed to resolve the curve itself.

@@ -173,7 +173,7 @@ pub(super) fn iterate(
                     let disk = fit_circle(z).0;
                     let u: Vec<C64> = z.iter().map(|w| (w - disk.center) / disk.radius).collect();
                     if nodes::spectral_tail(&u) > params.tolerance && n < params.max_nodes {
-                        nodes::refined_count(&u, params.tolerance).min(params.max_nodes)
+                        nodes::refined_count(&u, params.tolerance, params.max_nodes)
                     } else {
                         n
                     }
